@@ -163,45 +163,55 @@ def polach(
     """
     xi_x, xi_y, phi, N = (np.asarray(a, dtype=float) for a in (xi_x, xi_y, phi, N))
     f11, f22, f23 = (np.asarray(a, dtype=float) for a in (f11, f22, f23))
-    if friction_ratio != 1.0 and friction_decay != 0.0:
-        if speed is None:
-            raise RailhuntError("polach: falling friction needs the running speed (speed=...)")
+    falling = friction_ratio != 1.0 and friction_decay != 0.0
+    if falling and speed is None:
+        raise RailhuntError("polach: falling friction needs the running speed (speed=...)")
     spin_formula = semi_axes is not None
+    gx = f11 * xi_x
     if spin_formula:
         a, b = (float(x) for x in semi_axes)
         sy_c = xi_y + phi * a
         sy_c = np.where(np.abs(sy_c) <= np.abs(xi_y), sy_c, xi_y)
-        gx, gy = f11 * xi_x, f22 * xi_y
+        gy = f22 * xi_y
     else:
         sy_c = xi_y + np.divide(f23 * phi, f22)
-        gx, gy = f11 * xi_x, f22 * sy_c
-    s_c = np.hypot(xi_x, sy_c)
+        gy = f22 * sy_c
     linear = np.hypot(gx, gy)  # = f s of Polach, f the coefficient along the creepage
-    safe = np.where(linear > 0, linear, 1.0)
     mu_eff = mu
-    if friction_ratio != 1.0 and friction_decay != 0.0:
+    if spin_formula or falling:
+        s_c = np.hypot(xi_x, sy_c)
+    if falling:
         mu_eff = mu * ((1.0 - friction_ratio) * np.exp(-friction_decay * s_c * float(speed)) + friction_ratio)
     limit = mu_eff * N
-    eps = np.pi * linear / (4.0 * limit)
-    F = (2.0 * limit / np.pi) * (k_a * eps / (1.0 + (k_a * eps) ** 2) + np.arctan(k_s * eps))
-    Fx = np.where(linear > 0, -F * gx / safe, 0.0)
-    Fy = np.where(linear > 0, -F * gy / safe, 0.0)
+    # F / (f s) as a function of eps alone, (k_a eps / (1 + (k_a eps)^2) + arctan(k_s eps)) / (2 eps): finite
+    # (its limit (k_a + k_s) / 2) at zero creepage, so no case distinction is needed
+    eps = np.maximum(linear * (0.25 * np.pi) / limit, 1e-300)
+    ke = k_a * eps
+    scale = (ke / (1.0 + ke * ke) + np.arctan(k_s * eps)) / (2.0 * eps)
+    Fx = -scale * gx
+    Fy = -scale * gy
     if spin_formula:
-        Fy = Fy + _polach_spin(sy_c, s_c, phi, N, mu_eff, f23, a, b)
-    scale = np.divide(F, linear, out=np.ones_like(F), where=linear > 0)
+        Fy = Fy + _polach_spin(s_c, phi, N, mu_eff, f23, a, b)
     Mz = (f23 * xi_y - np.asarray(f33) * phi) * scale
     return Fx, Fy, Mz
 
 
-def _polach_spin(sy_c, s_c, phi, N, mu, f23, a, b):
-    """Polach's (1999) additional lateral force from spin, written with f23 = G (ab)^(3/2) c23."""
+def _polach_spin(s_c, phi, N, mu, f23, a, b):
+    """Polach's (1999) additional lateral force from spin, written with f23 = G (ab)^(3/2) c23.
+
+    Polach's ``F_yS = -(9/16) a mu N k_M [eps_M (-d^3/3 + d^2/2 - 1/6) + sqrt((1 - d^2)^3)/3] phi / s_c``
+    with ``d = (eps_M^2 - 1)/(eps_M^2 + 1)`` and ``eps_M = 8 f23 s_c / (3 k_M a mu N)`` simplifies, with
+    ``1 - d^2 = 4 eps_M^2 / P^2`` (``P = 1 + eps_M^2``), to ``-1.5 f23 phi g`` with
+    ``g = -d^3/3 + d^2/2 - 1/6 + 8 eps_M^2 / (3 P^3)``: no division by s_c, and g(0) = 2/3 gives Kalker's
+    ``-f23 phi`` at zero creepage.
+    """
     k_m = 1.0 + 6.3 * (1.0 - np.exp(-a / b))
-    eps_m = 8.0 * f23 * s_c / (3.0 * k_m * a * mu * N)
-    d = (eps_m**2 - 1.0) / (eps_m**2 + 1.0)
-    shape = eps_m * (-(d**3) / 3.0 + d**2 / 2.0 - 1.0 / 6.0) + np.sqrt((1.0 - d**2) ** 3) / 3.0
-    fys = 9.0 * a * mu * k_m * shape / 16.0
-    safe = np.where(s_c > 0, s_c, 1.0)
-    return np.where(s_c > 0, -N * fys * phi / safe, -f23 * phi)
+    e = (8.0 / (3.0 * k_m * a)) * f23 * s_c / (mu * N)
+    E = e * e
+    P = 1.0 + E
+    d = 1.0 - 2.0 / P
+    g = d * d * (0.5 - d / 3.0) - 1.0 / 6.0 + (8.0 / 3.0) * E / (P * P * P)
+    return -1.5 * f23 * phi * g
 
 
 #: The creep laws by name (the CLI's ``--creep``).

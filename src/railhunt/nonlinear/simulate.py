@@ -11,13 +11,15 @@ from scipy.integrate import solve_ivp
 
 from railhunt.errors import RailhuntError
 from railhunt.model.system import check_speed
+from railhunt.nonlinear.rosenbrock import rosenbrock
 from railhunt.response.timeresp import Response, body_points
 from railhunt.response.track import FlatTrack, SineTrack, Track
 
 __all__ = ["NonlinearResponse", "integrate", "simulate", "METHODS", "WHEELRAIL_OUTPUTS"]
 
-#: solve_ivp methods accepted; the implicit ones get the structured Jacobian of Vehicle.jacobian.
-METHODS = ("RK45", "DOP853", "LSODA", "Radau", "BDF")
+#: Integration methods: the default ROS34PW2 (railhunt.nonlinear.rosenbrock, linearly implicit, order 3,
+#: L-stable) and the solve_ivp methods; the implicit ones get the structured Jacobian of Vehicle.jacobian.
+METHODS = ("ROS34PW2", "RK45", "DOP853", "LSODA", "Radau", "BDF")
 
 #: Per-wheelset outputs (name, unit) added to the response columns, one column per wheelset.
 WHEELRAIL_OUTPUTS = (
@@ -115,9 +117,9 @@ def integrate(
     dt: float = 1e-3,
     *,
     x0: np.ndarray | None = None,
-    method: str = "RK45",
-    rtol: float = 1e-6,
-    atol: float = 1e-9,
+    method: str = "ROS34PW2",
+    rtol: float | None = None,
+    atol: float | None = None,
     max_step: float | None = None,
     deceleration: float = 0.0,
 ) -> NonlinearResponse:
@@ -135,9 +137,14 @@ def integrate(
     x0 : ndarray, optional
         Initial state [q, q'] (default: at rest, centred).
     method : str
-        A solve_ivp method of :data:`METHODS`.
+        One of :data:`METHODS`. The default ``"ROS34PW2"`` is the adaptive Rosenbrock-W method of
+        :func:`railhunt.nonlinear.rosenbrock.rosenbrock` (order 3, L-stable: its step follows the
+        accuracy of the motion, not the stiff yaw creep damping; each step costs one vectorised
+        linearisation and three force evaluations). The others are SciPy's solve_ivp methods
+        (``"RK45"`` was the default before; it is held by stability to ~0.4 ms steps).
     rtol, atol, max_step :
-        Tolerances of solve_ivp.
+        Tolerances of the local error (the norm of solve_ivp; default 1e-5 and 1e-8 for ROS34PW2, which
+        controls the error of the coordinates q only, and 1e-6 and 1e-9 for solve_ivp) and the largest step, s.
     deceleration : float
         Ramp rate, m/s^2 (0: constant speed).
 
@@ -181,15 +188,43 @@ def integrate(
     def rhs(tt, xx):
         return vehicle.rhs(xx, eta_of(tt), v_of(tt))
 
-    kwargs = {}
-    if method in ("Radau", "BDF", "LSODA"):
-        kwargs["jac"] = lambda tt, xx: vehicle.jacobian(xx, eta_of(tt), v_of(tt))
-    if max_step is not None:
-        kwargs["max_step"] = max_step
-    sol = solve_ivp(rhs, (0.0, t[-1]), x, method=method, t_eval=t, rtol=rtol, atol=atol, **kwargs)
-    if not sol.success:
-        raise RailhuntError(f"nonlinear integration ({method}) failed at {speed:g} m/s: {sol.message}")
-    X = sol.y.T
+    if rtol is None:
+        rtol = 1e-5 if method == "ROS34PW2" else 1e-6
+    if atol is None:
+        atol = 1e-8 if method == "ROS34PW2" else 1e-9
+    if method == "ROS34PW2":
+        autonomous = flat and deceleration == 0
+        tau = 1e-6  # forward difference in time of the forces (track inputs, speed ramp)
+
+        def linearise(tt, xx):
+            if autonomous:
+                return vehicle.linearise(xx, zero_eta, speed)
+            later = (tau, eta_of(tt + tau), v_of(tt + tau))
+            return vehicle.linearise(xx, eta_of(tt), v_of(tt), later=later)
+
+        X, stats = rosenbrock(
+            rhs,
+            linearise,
+            t[-1],
+            x,
+            t,
+            rtol=rtol,
+            atol=atol,
+            max_step=math.inf if max_step is None else max_step,
+            controlled=slice(0, n),
+        )
+        counts = {"rhs_evaluations": stats["rhs_evaluations"], "steps": stats["steps"], "jacobians": stats["jacobians"]}
+    else:
+        kwargs = {}
+        if method in ("Radau", "BDF", "LSODA"):
+            kwargs["jac"] = lambda tt, xx: vehicle.jacobian(xx, eta_of(tt), v_of(tt))
+        if max_step is not None:
+            kwargs["max_step"] = max_step
+        sol = solve_ivp(rhs, (0.0, t[-1]), x, method=method, t_eval=t, rtol=rtol, atol=atol, **kwargs)
+        if not sol.success:
+            raise RailhuntError(f"nonlinear integration ({method}) failed at {speed:g} m/s: {sol.message}")
+        X = sol.y.T
+        counts = {"rhs_evaluations": int(sol.nfev), "jacobians": int(sol.njev)}
     if not np.all(np.isfinite(X)):
         raise RailhuntError(f"the nonlinear response overflowed at {speed:g} m/s")
     v_t = v_of(t)
@@ -218,7 +253,7 @@ def integrate(
         "creep": vehicle.wheelrail.law,
         "friction": vehicle.wheelrail.mu,
         "flange": vehicle.wheelrail.flange,
-        "rhs_evaluations": int(sol.nfev),
+        **counts,
     }
     zeroA = np.zeros((2 * n, 2 * n))
     return NonlinearResponse(

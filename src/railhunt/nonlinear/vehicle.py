@@ -69,13 +69,26 @@ class Vehicle:
 
     def __post_init__(self):
         n = self.n
+        wr = self.wheelrail
         Minv = np.linalg.inv(self.M)
         object.__setattr__(self, "_A", -np.hstack([Minv @ self.K_V, Minv @ self.C_D]))
         object.__setattr__(self, "_Minv", Minv)
-        idx = np.concatenate([self.wheelrail.iy, self.wheelrail.ipsi])
-        object.__setattr__(self, "_idx", idx)
-        object.__setattr__(self, "_Minv_w", Minv[:, idx])
+        object.__setattr__(self, "_Minv_y", np.ascontiguousarray(Minv[:, wr.iy]))
+        object.__setattr__(self, "_Minv_psi", np.ascontiguousarray(Minv[:, wr.ipsi]))
         object.__setattr__(self, "_n", n)
+        # the entries of the wheel-rail Jacobian: wheelset k's lateral force (row k) and yaw moment
+        # (row nw + k) against its own y, psi, y', psi' (columns of x = [q, q'])
+        nw = wr.iy.size
+        cols = np.concatenate([wr.iy, wr.ipsi, n + wr.iy, n + wr.ipsi])  # variable j of wheelset k at j*nw + k
+        k = np.arange(nw)
+        object.__setattr__(self, "_jac_cols", cols)
+        object.__setattr__(self, "_jac_rows", np.concatenate([np.tile(k, 4), np.tile(nw + k, 4)]))
+        object.__setattr__(self, "_jac_at", np.tile(np.arange(4 * nw), 2))
+        object.__setattr__(self, "_Mw", np.hstack([self._Minv_y, self._Minv_psi]))
+        J0 = np.zeros((2 * n, 2 * n))
+        J0[:n, n:] = np.eye(n)
+        J0[n:] = self._A
+        object.__setattr__(self, "_J0", J0)
 
     def accelerations(self, q, qd, eta, v) -> np.ndarray:
         """q'' at states q, qd (..., n), inputs eta (..., n_inputs), speed v."""
@@ -85,43 +98,60 @@ class Vehicle:
     def rhs(self, x, eta, v) -> np.ndarray:
         """x' for one state x = [q, q'] (fast path of the integrator)."""
         n = self._n
-        q, qd = x[:n], x[n:]
-        c = self.wheelrail.contact(q, qd, eta, v)
+        lat, yaw = self.wheelrail.forces(x[:n], x[n:], eta, v)
         out = np.empty(2 * n)
-        out[:n] = qd
-        out[n:] = self._A @ x + self._Minv_w @ np.concatenate([c["lateral"], c["yaw"]])
+        out[:n] = x[n:]
+        out[n:] = self._A @ x + self._Minv_y @ lat + self._Minv_psi @ yaw
         return out
 
     def jacobian(self, x, eta, v, h: float = 1e-7) -> np.ndarray:
         """d x'/d x: the linear part exactly, the wheel-rail part by finite differences per wheelset.
 
         Each wheelset's forces depend only on its own y, psi, y', psi' (and its input), so four
-        perturbations of all wheelsets at once give every nonzero entry.
+        perturbations of all wheelsets at once give every nonzero entry; the four and the base state
+        are evaluated in one vectorised call.
+        """
+        return self.linearise(x, eta, v, h=h)[1]
+
+    def linearise(self, x, eta, v, *, h: float = 1e-7, later=None):
+        """x', d x'/d x and (with ``later = (dt, eta2, v2)``) d x'/dt, in one vectorised force evaluation.
+
+        ``later`` gives the inputs and speed at t + dt: the time derivative of the wheel-rail forces at
+        fixed state (track inputs, a speed ramp) is then their forward difference.
         """
         n = self._n
         wr = self.wheelrail
-        J = np.zeros((2 * n, 2 * n))
-        J[:n, n:] = np.eye(n)
-        J[n:] = self._A
-        q, qd = x[:n], x[n:]
-        base = wr.contact(q, qd, eta, v)
-        f0 = np.concatenate([base["lateral"], base["yaw"]])
         nw = wr.iy.size
-        cols = (
-            (wr.iy, 0, h),
-            (wr.ipsi, 0, 0.1 * h),
-            (wr.iy, n, h * v),
-            (wr.ipsi, n, 0.1 * h * v),
-        )
-        for index, offset, step in cols:
-            xp = x.copy()
-            xp[offset + index] += step
-            c = wr.contact(xp[:n], xp[n:], eta, v)
-            df = (np.concatenate([c["lateral"], c["yaw"]]) - f0) / step  # (2 nw,)
-            # wheelset k's perturbation moves only wheelset k's forces (entries k and nw + k)
-            for k in range(nw):
-                J[n:, offset + index[k]] += self._Minv_w[:, [k, nw + k]] @ df[[k, nw + k]]
-        return J
+        rows = 6 if later is not None else 5
+        X = np.repeat(x[None, :], rows, axis=0)
+        steps = np.array([h, 0.1 * h, h * v, 0.1 * h * v])
+        X[1, wr.iy] += steps[0]
+        X[2, wr.ipsi] += steps[1]
+        X[3, n + wr.iy] += steps[2]
+        X[4, n + wr.ipsi] += steps[3]
+        if later is None:
+            E, V = eta, v
+        else:
+            E = np.repeat(np.asarray(eta, dtype=float)[None, :], rows, axis=0)
+            E[5] = later[1]
+            V = np.full(rows, float(v))
+            V[5] = later[2]
+        lat, yaw = wr.forces(X[:, :n], X[:, n:], E, V)  # (rows, nw)
+        F = np.concatenate([lat, yaw], axis=1)
+        dF = (F[1:5] - F[0]) / steps[:, None]  # (4, 2 nw): d force_i / d variable j of the same wheelset
+        G = np.zeros((2 * nw, 4 * nw))  # the nonzero columns of the force Jacobian, in the order of _jac_cols
+        G[self._jac_rows, self._jac_at] = np.concatenate([dF[:, :nw].ravel(), dF[:, nw:].ravel()])
+        Mw = self._Mw
+        J = self._J0.copy()
+        J[n:, self._jac_cols] += Mw @ G
+        f0 = np.empty(2 * n)
+        f0[:n] = x[n:]
+        f0[n:] = self._A @ x + Mw @ F[0]
+        ft = None
+        if later is not None:
+            ft = np.zeros(2 * n)
+            ft[n:] = Mw @ (F[5] - F[0]) / later[0]
+        return f0, J, ft
 
 
 def vehicle(

@@ -56,26 +56,35 @@ class Geometry:
         if self.y is not None:
             d = np.diff(self.y)
             uniform = bool(np.allclose(d, d[0], rtol=1e-9, atol=0))
+            c = np.asarray(self.columns, dtype=float)
+            object.__setattr__(self, "_slopes", np.diff(c, axis=1))  # per grid interval
+            object.__setattr__(self, "_inv_h", (self.y.size - 1) / (self.y[-1] - self.y[0]))
         object.__setattr__(self, "uniform", uniform)
 
     def __call__(self, u):
-        """(r_left, r_right, delta_left, delta_right) at u; beyond a table's range, its end values."""
+        """(r_left, r_right, delta_left, delta_right) at u, as one array (4, *u.shape).
+
+        Beyond a table's range, its end values. One interpolation serves all four columns.
+        """
         u = np.asarray(u, dtype=float)
         if self.columns is None:
-            t = self.angle_slope * u
-            return self.r0 + self.gamma * u, self.r0 - self.gamma * u, np.arctan(t), np.arctan(-t)
+            out = np.empty((4,) + u.shape)
+            gu = self.gamma * u
+            np.add(self.r0, gu, out=out[0])
+            np.subtract(self.r0, gu, out=out[1])
+            np.arctan(self.angle_slope * u, out=out[2])
+            np.negative(out[2], out=out[3])
+            return out
         y = self.y
-        h = (y[-1] - y[0]) / (y.size - 1)
+        m = y.size - 1
         if self.uniform:
-            x = (u - y[0]) / h
-            k = np.minimum(np.maximum(x.astype(int), 0), y.size - 2)
-            w = np.minimum(np.maximum(x - k, 0.0), 1.0)
+            x = np.minimum(np.maximum((u - y[0]) * self._inv_h, 0.0), float(m))
+            k = np.minimum(x.astype(np.intp), m - 1)
+            w = x - k
         else:
-            k = np.clip(np.searchsorted(y, u) - 1, 0, y.size - 2)
+            k = np.clip(np.searchsorted(y, u) - 1, 0, m - 1)
             w = np.clip((u - y[k]) / (y[k + 1] - y[k]), 0.0, 1.0)
-        c = self.columns
-        vals = c[:, k] * (1.0 - w) + c[:, k + 1] * w
-        return vals[0], vals[1], vals[2], vals[3]
+        return self.columns[:, k] + self._slopes[:, k] * w
 
     @property
     def y_range(self) -> tuple[float, float]:
@@ -220,52 +229,82 @@ class WheelRail:
         if not (self.mu > 0 and math.isfinite(self.mu)):
             raise RailhuntError(f"friction coefficient must be positive, got {self.mu!r}")
 
-    def contact(self, q, qd, eta, v):
-        """Every contact quantity at states ``q``, ``qd`` (..., n) and inputs ``eta`` (..., n_inputs)."""
+    def _evaluate(self, q, qd, eta, v):
+        """The hot path: arrays of shape (2, ..., n_wheelset), row 0 the left wheel, row 1 the right."""
         y, psi = q[..., self.iy], q[..., self.ipsi]
         yd, psid = qd[..., self.iy], qd[..., self.ipsi]
         v = np.asarray(v, dtype=float)
         if v.ndim:
             v = v[..., None]
+        rv = 1.0 / v
         u = y - eta[..., self.ieta]
-        rL, rR, dL, dR = self.geometry(u)
-        r0, e, Q = self.r0, self.e, self.Q
-        cL, cR = np.cos(dL), np.cos(dR)
-        lat = yd / v - psi
-        xL = -(rL - r0) / r0 - e * psid / v
-        xR = -(rR - r0) / r0 + e * psid / v
-        NL, NR = Q / cL, Q / cR
-        law = LAWS[self.law]
-        opts = dict(self.law_options)
+        g = self.geometry(u)  # r_L, r_R, delta_L, delta_R
+        d = g[2:]
+        c = np.cos(d)
+        s = np.sin(d)
+        inv_r0 = 1.0 / self.r0
+        xi_x = (self.r0 - g[:2]) * inv_r0
+        ep = (self.e * rv) * psid
+        xi_x[0] -= ep
+        xi_x[1] += ep
+        phi = s * inv_r0
+        np.negative(phi[0], out=phi[0])
+        N = self.Q / c
+        opts = self.law_options
         if self.law == "polach" and opts.get("friction_ratio", 1.0) != 1.0:
-            opts["speed"] = float(np.mean(v))
-        c = self.coefficients
-        lat2 = np.stack([lat / cL, lat / cR])
-        phi2 = np.stack([-np.sin(dL) / r0, np.sin(dR) / r0])
-        Fx, Fy, Mz = law(np.stack([xL, xR]), lat2, phi2, np.stack([NL, NR]), mu=self.mu, **c, **opts)
-        FxL, FxR, FyL, FyR, MzL, MzR = Fx[0], Fx[1], Fy[0], Fy[1], Mz[0], Mz[1]
-        flange = np.zeros_like(u)
+            opts = {**opts, "speed": float(np.mean(v))}
+        Fx, Fy, Mz = LAWS[self.law](xi_x, (yd * rv - psi) / c, phi, N, mu=self.mu, **self.coefficients, **opts)
+        # lateral forces of the rails on each wheel: creep, and the normal force -Q tan(delta_L), +Q tan(delta_R)
+        side = Fy * c
+        t = s / c
+        side[0] -= self.Q * t[0]
+        side[1] += self.Q * t[1]
         if self.flange == "spring":
             over = np.abs(u) - self.flange_clearance
             flange = -np.sign(u) * self.flange_stiffness * np.maximum(over, 0.0)
-        # lateral forces of the rails on each wheel (creep + normal + flange spring on its side)
-        latL = FyL * cL - Q * np.tan(dL) + np.where(u > 0, flange, 0.0)
-        latR = FyR * cR + Q * np.tan(dR) + np.where(u < 0, flange, 0.0)
-        yaw = -e * FxL + e * FxR + MzL * cL + MzR * cR
+            side[0] += np.where(u > 0, flange, 0.0)
+            side[1] += np.where(u < 0, flange, 0.0)
+        Mc = Mz * c
+        yaw = self.e * (Fx[1] - Fx[0]) + Mc[0] + Mc[1]
+        return u, side, yaw, Fx, Fy, N, d
+
+    def forces(self, q, qd, eta, v):
+        """The generalized forces on the wheelsets' lateral and yaw coordinates, each of shape (..., n_wheelset).
+
+        Parameters
+        ----------
+        q, qd : numpy.ndarray
+            Coordinates and their rates (..., n), SI.
+        eta : numpy.ndarray
+            Track inputs (..., n_inputs), m.
+        v : float or numpy.ndarray
+            Speed, m/s (one per leading index, or a scalar).
+
+        Returns
+        -------
+        lateral, yaw : numpy.ndarray
+            Lateral force (N) and yaw moment (N m) of the rails on each wheelset.
+        """
+        _, side, yaw, *_ = self._evaluate(q, qd, eta, v)
+        return side[0] + side[1], yaw
+
+    def contact(self, q, qd, eta, v):
+        """Every contact quantity at states ``q``, ``qd`` (..., n) and inputs ``eta`` (..., n_inputs)."""
+        u, side, yaw, Fx, Fy, N, d = self._evaluate(q, qd, eta, v)
         return {
             "u": u,
-            "lateral": latL + latR,
+            "lateral": side[0] + side[1],
             "yaw": yaw,
-            "Y_left": -latL,
-            "Y_right": -latR,
-            "Fx_left": FxL,
-            "Fx_right": FxR,
-            "Fy_left": FyL,
-            "Fy_right": FyR,
-            "N_left": NL,
-            "N_right": NR,
-            "delta_left": dL,
-            "delta_right": dR,
+            "Y_left": -side[0],
+            "Y_right": -side[1],
+            "Fx_left": Fx[0],
+            "Fx_right": Fx[1],
+            "Fy_left": Fy[0],
+            "Fy_right": Fy[1],
+            "N_left": N[0],
+            "N_right": N[1],
+            "delta_left": d[0],
+            "delta_right": d[1],
         }
 
     def generalized(self, q, qd, eta, v) -> np.ndarray:
