@@ -73,13 +73,19 @@ def test_linearisation_is_the_linear_creep_model(coach, speed):
     assert np.abs(J - A).max() < 1e-5 * np.abs(A).max()
 
 
-def test_conical_kalker_linear_equals_linear_simulate(coach):
-    """No saturation, conical wheels, no flange: the nonlinear run is the linear response (1e-6 of the peak)."""
+@pytest.mark.parametrize("method, rtol", [("ROS34PW2", 1e-8), ("LSODA", 1e-10)])
+def test_conical_kalker_linear_equals_linear_simulate(coach, method, rtol):
+    """No saturation, conical wheels, no flange: the nonlinear run is the linear response (1e-6 of the peak).
+
+    With the default ROS34PW2 (its time derivative of the track input by forward difference) and a
+    solve_ivp method; measured 6e-8 (ROS34PW2 at rtol 1e-8, 4700 steps) and 1.3e-8 (LSODA).
+    """
     m, p = coach
     track = SineTrack(0.005, 20.0)
     lin = linear_simulate(m, p, 20.0, track, duration=2.0)
     veh = vehicle(m, p, wheelsets=wheelsets(m), creep="linear", flange="off")
-    r = nonlinear_simulate(veh, 20.0, track, 2.0, method="LSODA", rtol=1e-10, atol=1e-13)
+    r = nonlinear_simulate(veh, 20.0, track, 2.0, method=method, rtol=rtol, atol=rtol * 1e-3)
+    assert r.settings["method"] == method
     assert np.abs(r.q - lin.q).max() < 1e-6 * np.abs(lin.q).max()
     assert np.abs(r.qdd - lin.qdd).max() < 1e-5 * np.abs(lin.qdd).max()
 
@@ -90,7 +96,7 @@ def test_creep_force_never_exceeds_friction_limit(coach):
     mu = 0.25
     for law in ("she", "polach"):
         veh = vehicle(m, p, wheelsets=wheelsets(m), creep=law, friction=mu, flange="spring")
-        r = nonlinear_simulate(veh, 35.0, None, 1.5, disturb={"y1": 0.006}, method="LSODA")
+        r = nonlinear_simulate(veh, 35.0, None, 1.5, disturb={"y1": 0.006})  # the default ROS34PW2
         w = r.wheelrail
         for side in ("left", "right"):
             ratio = w[f"creep_{side}"] / (mu * w[f"N_{side}"])
@@ -112,6 +118,63 @@ def test_laws_equal_kalker_below_saturation(law):
     big = creep.LAWS[law](0.5, 0.3, 0.0, N, mu=mu, **f)
     assert np.hypot(big[0], big[1]) == pytest.approx(mu * N, rel=0.02)
     assert np.hypot(big[0], big[1]) <= mu * N * (1 + 1e-12)
+
+
+def test_polach_spin_is_polachs_formula():
+    """The spin term, simplified without the division by s_c, is Polach's (1999) eq. 12-16 as he writes it."""
+    a, b, mu, N = 4.4e-3, 9.0e-3, 0.3, 5e4
+    f = dict(f11=1.2e7, f22=9.9e6, f23=1.9e4, f33=0.0)
+    rng = np.random.default_rng(3)
+    xi_x, xi_y, phi = rng.normal(size=(3, 200)) * np.array([[2e-3], [2e-3], [0.5]])
+    phi[:20] = 0.0
+    Fx, Fy, _ = creep.polach(xi_x, xi_y, phi, N, mu=mu, semi_axes=(a, b), **f)
+    # Polach's own formulas: the resultant along Kalker's linear force, plus his spin force
+    sy = xi_y + phi * a
+    sy = np.where(np.abs(sy) <= np.abs(xi_y), sy, xi_y)
+    s_c = np.hypot(xi_x, sy)
+    gx, gy = f["f11"] * xi_x, f["f22"] * xi_y
+    lin = np.hypot(gx, gy)
+    eps = np.pi * lin / (4 * mu * N)
+    F = 2 * mu * N / np.pi * (eps / (1 + eps**2) + np.arctan(eps))
+    k_m = 1 + 6.3 * (1 - np.exp(-a / b))
+    eps_m = 8 * f["f23"] * s_c / (3 * k_m * a * mu * N)
+    d = (eps_m**2 - 1) / (eps_m**2 + 1)
+    fys = 9 * a * mu * k_m / 16 * (eps_m * (-(d**3) / 3 + d**2 / 2 - 1 / 6) + np.sqrt((1 - d**2) ** 3) / 3)
+    Fy_ref = -F * gy / lin - N * fys * phi / s_c
+    assert np.allclose(Fx, -F * gx / lin, rtol=1e-12, atol=0)
+    assert np.allclose(Fy, Fy_ref, rtol=1e-9, atol=1e-9 * mu * N)
+    # and Kalker's f23 phi when the creepage vanishes (the limit of Polach's term)
+    assert creep.polach(0.0, 0.0, 0.1, N, mu=mu, semi_axes=(a, b), **f)[1] == pytest.approx(-f["f23"] * 0.1)
+
+
+def test_structured_jacobian_equals_central_differences(coach):
+    """The vectorised Jacobian of one force evaluation equals central differences of the whole right-hand side,
+    and its time derivative (sine track, speed ramp) a difference in time."""
+    from railhunt.contact.geometry import contact_table
+
+    m, p = coach
+    veh = vehicle(m, p, wheelsets=wheelsets(m), contact=contact_table(), creep="polach", flange="geometry")
+    rng = np.random.default_rng(5)
+    n = veh.n
+    x = np.concatenate([rng.normal(size=n) * 2e-3, rng.normal(size=n) * 2e-2])
+    eta = rng.normal(size=4) * 1e-3
+    f0, J, _ = veh.linearise(x, eta, 30.0)
+    assert np.allclose(f0, veh.rhs(x, eta, 30.0), rtol=0, atol=1e-12)
+    h = 1e-8
+    cols = [(veh.rhs(x + h * e, eta, 30.0) - veh.rhs(x - h * e, eta, 30.0)) / (2 * h) for e in np.eye(2 * n)]
+    J_fd = np.array(cols).T
+    assert np.abs(J - J_fd).max() < 1e-4 * np.abs(J_fd).max()
+    eta2 = eta + 1e-7 * np.array([1.0, -2.0, 0.5, 3.0])
+    _, _, ft = veh.linearise(x, eta, 30.0, later=(1e-6, eta2, 30.0 - 1e-7))
+    ft_ref = (veh.rhs(x, eta2, 30.0 - 1e-7) - veh.rhs(x, eta, 30.0)) / 1e-6
+    assert np.allclose(ft, ft_ref, rtol=1e-9, atol=1e-9 * np.abs(ft_ref).max())
+
+
+def test_unknown_integration_method(coach):
+    m, p = coach
+    veh = vehicle(m, p, wheelsets=wheelsets(m))
+    with pytest.raises(RailhuntError, match="unknown integration method 'ROS3'"):
+        nonlinear_simulate(veh, 20.0, None, 0.1, method="ROS3")
 
 
 def test_unknown_law_and_missing_metadata(coach):

@@ -62,7 +62,8 @@ ROS34PW2 = {
 
 
 def rosenbrock(
-    fun, linearise, t_end, x0, t_eval, *, rtol=1e-6, atol=1e-9, max_step=math.inf, first_step=None, controlled=None
+    fun, linearise, t_end, x0, t_eval, *, rtol=1e-6, atol=1e-9, max_step=math.inf, first_step=None, controlled=None,
+    refresh=1,
 ):
     """Integrate x' = f(t, x) from t = 0 to ``t_end`` by ROS34PW2 with step control; states at ``t_eval``.
 
@@ -85,6 +86,9 @@ def rosenbrock(
         Largest step, s.
     first_step : float, optional
         Initial step, s (default: from the tolerances and x'(0)).
+    refresh : int
+        Accepted steps between evaluations of the Jacobian (1: every step); a rejected step with an
+        older Jacobian is retried with a fresh one. A W-method keeps its order with an old Jacobian.
     controlled : slice or index array, optional
         The components whose local error the step control measures (default: all). The vehicle's
         integrator controls the coordinates q only: the error estimate of their rates is dominated by
@@ -136,7 +140,7 @@ def rosenbrock(
         first_step = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
     h = min(float(first_step), max_step, t_end)
     k = np.empty((4, dim))
-    rejected = False
+    rejected, age = False, 0
     while t < t_end:
         h = min(h, t_end - t)
         if t + h > t_end - 1e-12 * max(1.0, t_end):
@@ -163,13 +167,23 @@ def rosenbrock(
         if err > 1.0:
             stats["rejected"] += 1
             rejected = True
+            if age:  # retry with the Jacobian of this state
+                f, J, ft = linearise(t, x)
+                stats["jacobians"] += 1
+                age = 0
             h *= max(0.2, 0.9 * err ** (-1.0 / 3.0)) if math.isfinite(err) else 0.2
             if h < 1e-12 * max(1.0, t_end):
                 raise RailhuntError(f"rosenbrock: step size underflow at t = {t:.6g} s")
             continue
         t_new = t + h
-        f_new, J, ft = linearise(t_new, x_new)
-        stats["jacobians"] += 1
+        age += 1
+        if age >= refresh:
+            f_new, J, ft = linearise(t_new, x_new)
+            stats["jacobians"] += 1
+            age = 0
+        else:
+            f_new = fun(t_new, x_new)
+            stats["rhs_evaluations"] += 1
         stats["steps"] += 1
         while n_out < t_eval.size and t_eval[n_out] <= t_new:
             s = (t_eval[n_out] - t) / h  # cubic Hermite on [t, t_new]
