@@ -27,9 +27,8 @@ def vdp_linearise(scale):
 def fixed_step_error(h, scale):
     ref = solve_ivp(vdp, (0, 2), [2.0, 0.0], method="DOP853", rtol=1e-13, atol=1e-13).y[:, -1]
     # huge tolerances: every step is accepted, so the step is max_step throughout
-    X, _ = rosenbrock(
-        vdp, vdp_linearise(scale), 2.0, np.array([2.0, 0.0]), np.array([2.0]), rtol=1e6, atol=1e6, max_step=h, first_step=h
-    )
+    x0, t_out = np.array([2.0, 0.0]), np.array([2.0])
+    X, _ = rosenbrock(vdp, vdp_linearise(scale), 2.0, x0, t_out, rtol=1e6, atol=1e6, max_step=h, first_step=h)
     return np.abs(X[-1] - ref).max()
 
 
