@@ -132,7 +132,8 @@ def bench_contact(t_eig) -> None:
 
 def bench_nonlinear(model, params, t_eig) -> None:
     """10 s of coach17 nonlinear (S1002/60E1, Polach, flange from the geometry) at 1 kHz output, beside the
-    linear exact response of the same run; and a continuation (bifurcation diagram) over 20 speeds."""
+    linear exact response of the same run: the default ROS34PW2, one right-hand side and one linearisation,
+    and SciPy's RK45 over the first second; and a continuation (bifurcation diagram) over 20 speeds."""
     from railhunt.contact.geometry import contact_table
     from railhunt.contact.linear import centred_contact
     from railhunt.nonlinear.critical import continuation
@@ -153,9 +154,23 @@ def bench_nonlinear(model, params, t_eig) -> None:
     veh = vehicle(
         model, params, contact=table, creep="polach", flange="geometry", law_options={"semi_axes": (hz.a, hz.b)}
     )
-    t_nl = median_time(lambda: nonlinear_simulate(veh, v, None, T, dt, disturb={"y1": 0.005}), repeat=1)
+    runs = []
+    d5 = {"y1": 0.005}
+    t_nl = median_time(lambda: runs.append(nonlinear_simulate(veh, v, None, T, dt, disturb=d5)), repeat=1)
+    st = runs[-1].settings
+    t_rk = median_time(lambda: nonlinear_simulate(veh, v, None, 1.0, dt, disturb=d5, method="RK45"), repeat=1)
+    x = np.zeros(2 * veh.n)
+    x[model.coordinates.index("y1")] = 0.005
+    eta = np.zeros(len(model.inputs))
+    t_rhs = median_time(lambda: veh.rhs(x, eta, v), number=200, repeat=5)
+    t_jac = median_time(lambda: veh.linearise(x, eta, v), number=200, repeat=5)
     print(f"  linear exact                                      {t_lin:8.3f} s   {t_lin / t_eig:9.0f} x eig")
-    print(f"  nonlinear LSODA (Polach, flange geometry)         {t_nl:8.3f} s   {t_nl / t_lin:9.1f} x linear exact")
+    print(f"  one right-hand side (Polach, flange geometry)     {t_rhs * 1e6:8.1f} us  {t_rhs / t_eig:9.2f} x eig")
+    print(f"  one linearisation (x', Jacobian; one evaluation)  {t_jac * 1e6:8.1f} us  {t_jac / t_eig:9.2f} x eig")
+    label = f"nonlinear ROS34PW2 (default), {st['steps']} steps"
+    print(f"  {label:<48}  {t_nl:8.3f} s   {t_nl / t_lin:9.1f} x linear exact")
+    ratio = T * t_rk / t_nl
+    print(f"  the same with SciPy RK45, first 1 s only          {t_rk:8.3f} s   {ratio:9.1f} x ROS34PW2 per s")
     veh_c = vehicle(model, params, creep="she", flange="spring")
     t0 = time.perf_counter()
     res = continuation(veh_c, 5.0, 40.0, 35.0 / 19, refine=0, window=1.5, max_windows=4, tol=0.03)

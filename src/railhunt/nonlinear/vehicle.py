@@ -98,7 +98,7 @@ class Vehicle:
     def rhs(self, x, eta, v) -> np.ndarray:
         """x' for one state x = [q, q'] (fast path of the integrator)."""
         n = self._n
-        lat, yaw = self.wheelrail.forces(x[:n], x[n:], eta, v)
+        lat, yaw = self.wheelrail.state_forces(x, eta, v)
         out = np.empty(2 * n)
         out[:n] = x[n:]
         out[n:] = self._A @ x + self._Minv_y @ lat + self._Minv_psi @ yaw
@@ -136,7 +136,7 @@ class Vehicle:
             E[5] = later[1]
             V = np.full(rows, float(v))
             V[5] = later[2]
-        lat, yaw = wr.forces(X[:, :n], X[:, n:], E, V)  # (rows, nw)
+        lat, yaw = wr.state_forces(X, E, V)  # (rows, nw)
         F = np.concatenate([lat, yaw], axis=1)
         dF = (F[1:5] - F[0]) / steps[:, None]  # (4, 2 nw): d force_i / d variable j of the same wheelset
         G = np.zeros((2 * nw, 4 * nw))  # the nonzero columns of the force Jacobian, in the order of _jac_cols

@@ -57,7 +57,11 @@ class Geometry:
             d = np.diff(self.y)
             uniform = bool(np.allclose(d, d[0], rtol=1e-9, atol=0))
             c = np.asarray(self.columns, dtype=float)
-            object.__setattr__(self, "_slopes", np.diff(c, axis=1))  # per grid interval
+            slopes = np.diff(c, axis=1, append=c[:, -1:])  # per grid interval (the last one unused)
+            # the four columns and their slopes in one flat array: one gather for all eight values
+            object.__setattr__(self, "_flat", np.concatenate([c, slopes]).ravel())
+            offsets = np.arange(8) * c.shape[1]
+            object.__setattr__(self, "_offsets", {d: offsets.reshape((8,) + (1,) * d) for d in range(4)})
             object.__setattr__(self, "_inv_h", (self.y.size - 1) / (self.y[-1] - self.y[0]))
         object.__setattr__(self, "uniform", uniform)
 
@@ -84,7 +88,8 @@ class Geometry:
         else:
             k = np.clip(np.searchsorted(y, u) - 1, 0, m - 1)
             w = np.clip((u - y[k]) / (y[k + 1] - y[k]), 0.0, 1.0)
-        return self.columns[:, k] + self._slopes[:, k] * w
+        v8 = self._flat[k + self._offsets[k.ndim]]
+        return v8[:4] + v8[4:] * w
 
     @property
     def y_range(self) -> tuple[float, float]:
@@ -228,21 +233,29 @@ class WheelRail:
             raise RailhuntError(f"unknown flange mode {self.flange!r}; modes: {', '.join(FLANGE_MODES)}")
         if not (self.mu > 0 and math.isfinite(self.mu)):
             raise RailhuntError(f"friction coefficient must be positive, got {self.mu!r}")
+        object.__setattr__(self, "_inv_r0", 1.0 / np.asarray(self.r0, dtype=float))
+        object.__setattr__(self, "_xidx", np.concatenate([self.iy, self.ipsi, self.n + self.iy, self.n + self.ipsi]))
 
     def _evaluate(self, q, qd, eta, v):
-        """The hot path: arrays of shape (2, ..., n_wheelset), row 0 the left wheel, row 1 the right."""
         y, psi = q[..., self.iy], q[..., self.ipsi]
         yd, psid = qd[..., self.iy], qd[..., self.ipsi]
-        v = np.asarray(v, dtype=float)
-        if v.ndim:
-            v = v[..., None]
-        rv = 1.0 / v
-        u = y - eta[..., self.ieta]
+        return self._kernel(y, psi, yd, psid, eta[..., self.ieta], v)
+
+    def _kernel(self, y, psi, yd, psid, eta_w, v):
+        """The hot path: arrays of shape (2, ..., n_wheelset), row 0 the left wheel, row 1 the right."""
+        if isinstance(v, float):
+            rv = 1.0 / v
+        else:
+            v = np.asarray(v, dtype=float)
+            if v.ndim:
+                v = v[..., None]
+            rv = 1.0 / v
+        u = y - eta_w
         g = self.geometry(u)  # r_L, r_R, delta_L, delta_R
         d = g[2:]
         c = np.cos(d)
         s = np.sin(d)
-        inv_r0 = 1.0 / self.r0
+        inv_r0 = self._inv_r0
         xi_x = (self.r0 - g[:2]) * inv_r0
         ep = (self.e * rv) * psid
         xi_x[0] -= ep
@@ -267,6 +280,13 @@ class WheelRail:
         Mc = Mz * c
         yaw = self.e * (Fx[1] - Fx[0]) + Mc[0] + Mc[1]
         return u, side, yaw, Fx, Fy, N, d
+
+    def state_forces(self, x, eta, v):
+        """:meth:`forces` at states x = [q, q'] (..., 2n), with one gather of the wheelsets' coordinates."""
+        w = x[..., self._xidx]
+        w = w.reshape(w.shape[:-1] + (4, self.iy.size))
+        _, side, yaw, *_ = self._kernel(w[..., 0, :], w[..., 1, :], w[..., 2, :], w[..., 3, :], eta[..., self.ieta], v)
+        return side[0] + side[1], yaw
 
     def forces(self, q, qd, eta, v):
         """The generalized forces on the wheelsets' lateral and yaw coordinates, each of shape (..., n_wheelset).
