@@ -1,0 +1,84 @@
+"""Coach17 on S1002/60E1 (1:40): the default integrator against a tight reference, and the nonlinear
+critical speed by ramp and by continuation."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import railhunt
+from railhunt.contact.geometry import contact_table
+from railhunt.contact.linear import centred_contact
+from railhunt.nonlinear.critical import continuation, ramp
+from railhunt.nonlinear.simulate import integrate, simulate
+from railhunt.nonlinear.vehicle import vehicle
+from railhunt.response.track import FlatTrack
+
+
+@pytest.fixture(scope="module")
+def coach():
+    m = railhunt.load_model("coach17")
+    return m, m.parameters(), contact_table("S1002", "60E1", inclination=1 / 40)
+
+
+def amplitudes(u):
+    return 0.5 * (u.max(axis=0) - u.min(axis=0))
+
+
+@pytest.mark.slow
+def test_default_integrator_agrees_with_a_tight_reference(coach):
+    """Polach creep with the contact ellipse's spin, flange from the geometry, 30 m/s from y1 = 5 mm.
+
+    The default (ROS34PW2 at rtol 1e-5 on the coordinates) against LSODA at rtol 1e-8: the transient
+    of the first 2 s within 1 % of the peak (measured 0.14 %, against RK45 at rtol 1e-10), and, from the
+    same state on the limit cycle (t = 8 s), 2 s of the cycle: amplitudes within 1 % (measured 0.1 %)
+    and the whole motion within 1 % of the peak.
+
+    Polach's spin force is added to the saturated lateral force (Polach 1999, eq. 16), so the resultant
+    may pass mu N: measured 2.5 % above it in the first 5 ms after the disturbance, never after; the
+    laws without the spin term stay below mu N (test_creep_force_never_exceeds_friction_limit).
+    """
+    m, p, table = coach
+    hz, _ = centred_contact(table, p["Q"])
+    veh = vehicle(m, p, contact=table, creep="polach", flange="geometry", law_options={"semi_axes": (hz.a, hz.b)})
+    fast = simulate(veh, 30.0, None, 10.0, disturb={"y1": 0.005})
+    assert fast.settings["method"] == "ROS34PW2"
+    peak = 0.005
+    ref = simulate(veh, 30.0, None, 2.0, disturb={"y1": 0.005}, method="LSODA", rtol=1e-8, atol=1e-11)
+    u_fast, u_ref = fast.wheelrail["u"], ref.wheelrail["u"]
+    assert np.abs(u_fast[:2001] - u_ref).max() < 0.01 * peak
+    k8 = 8000
+    cyc = integrate(veh, 30.0, FlatTrack(), 2.0, x0=fast.state[k8], method="LSODA", rtol=1e-8, atol=1e-11)
+    a_fast, a_ref = amplitudes(u_fast[k8:]), amplitudes(cyc.wheelrail["u"])
+    assert a_ref[0] > 1e-3 and a_ref[1] > 2e-3  # a hunting cycle of the leading bogie
+    assert np.allclose(a_fast[:2], a_ref[:2], rtol=0.01)
+    assert np.abs(u_fast[k8:] - cyc.wheelrail["u"]).max() < 0.01 * peak
+    w, mu = fast.wheelrail, veh.wheelrail.mu
+    for side in ("left", "right"):
+        ratio = w[f"creep_{side}"] / (mu * w[f"N_{side}"])
+        assert ratio.max() < 1.03 and ratio[10:].max() <= 1 + 1e-9
+
+
+@pytest.mark.slow
+@pytest.mark.long
+def test_ramp_and_continuation_agree_on_s1002(coach):
+    """The issue's decisive test: the two methods agree on the nonlinear critical speed within 2 %.
+
+    Coach17, S1002/60E1 1:40, flange from the geometry, SHE creep, mu = 0.3, the model's creep
+    coefficients (the README's S1002 row). Two stable cycles coexist below ~30 m/s: the hunting cycle
+    of the leading bogie (wheelset 1 at 3-3.5 mm, wheelset 2 in flange contact at 5 mm, period ~0.3 s)
+    and a small one (wheelset 1 at 0.9-1.4 mm, period ~0.22 s) that persists below 25 m/s with every
+    integrator (LSODA at rtol 1e-8 and ROS34PW2 agree on it to 1 um). The nonlinear critical speed is
+    the fold of the hunting cycle: the continuation counts a cycle under 1.5 mm as no hunting
+    (``floor``), and the ramp starts on the hunting cycle (both leading wheelsets displaced 6 mm; from
+    y1 = 6 mm alone it settles on the small cycle at 29.5 m/s) and reports where the leading wheelset's
+    amplitude falls below half its starting value.
+    """
+    m, p, table = coach
+    veh = vehicle(m, p, contact=table, creep="she", friction=0.3, flange="geometry")
+    cont = continuation(veh, 25.0, 32.5, 2.5, refine=3, window=1.5, max_windows=5, tol=0.03, floor=1.5e-3)
+    assert cont.linear_critical_speed == pytest.approx(35.18, abs=0.01)
+    fold = cont.nonlinear_critical_speed
+    assert fold is not None and 27.0 < fold < 29.0  # measured 27.81 m/s
+    slow = ramp(veh, 29.5, 27.0, rate=0.05, settle=5.0, disturbance={"y1": 0.006, "y2": 0.006})
+    assert slow.nonlinear_critical_speed == pytest.approx(fold, rel=0.02)
