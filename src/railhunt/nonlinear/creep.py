@@ -186,32 +186,30 @@ def polach(
     # F / (f s) as a function of eps alone, (k_a eps / (1 + (k_a eps)^2) + arctan(k_s eps)) / (2 eps): finite
     # (its limit (k_a + k_s) / 2) at zero creepage, so no case distinction is needed
     eps = np.maximum(linear * (0.25 * np.pi) / limit, 1e-300)
-    ke = k_a * eps
-    scale = (ke / (1.0 + ke * ke) + np.arctan(k_s * eps)) / (2.0 * eps)
-    Fx = -scale * gx
-    Fy = -scale * gy
+    ke = eps if k_a == 1.0 else k_a * eps
+    scale = (ke / (1.0 + ke * ke) + np.arctan(eps if k_s == 1.0 else k_s * eps)) / (2.0 * eps)
+    neg = -scale
+    Fx = neg * gx
+    Fy = neg * gy
     if spin_formula:
-        Fy = Fy + _polach_spin(s_c, phi, N, mu_eff, f23, a, b)
+        Fy = Fy + _polach_spin(s_c, phi, limit, f23, a, b)
     Mz = (f23 * xi_y - np.asarray(f33) * phi) * scale
     return Fx, Fy, Mz
 
 
-def _polach_spin(s_c, phi, N, mu, f23, a, b):
-    """Polach's (1999) additional lateral force from spin, written with f23 = G (ab)^(3/2) c23.
+def _polach_spin(s_c, phi, limit, f23, a, b):
+    """Polach's (1999, eq. 12-16) additional lateral force from spin, written with f23 = G (ab)^(3/2) c23.
 
-    Polach's ``F_yS = -(9/16) a mu N k_M [eps_M (-d^3/3 + d^2/2 - 1/6) + sqrt((1 - d^2)^3)/3] phi / s_c``
-    with ``d = (eps_M^2 - 1)/(eps_M^2 + 1)`` and ``eps_M = 8 f23 s_c / (3 k_M a mu N)`` simplifies, with
-    ``1 - d^2 = 4 eps_M^2 / P^2`` (``P = 1 + eps_M^2``), to ``-1.5 f23 phi g`` with
-    ``g = -d^3/3 + d^2/2 - 1/6 + 8 eps_M^2 / (3 P^3)``: no division by s_c, and g(0) = 2/3 gives Kalker's
-    ``-f23 phi`` at zero creepage.
+    Polach's ``F_yS = -(9/16) a mu N k_M [eps_M (-d^3/3 + d^2/2 - 1/6) + sqrt((1 - d^2)^3)/3] phi / s_c``,
+    ``d = (eps_M^2 - 1)/(eps_M^2 + 1)``, ``eps_M = 8 f23 s_c / (3 k_M a mu N)``, ``k_M = 1 + 6.3 (1 - exp(-a/b))``,
+    simplifies exactly: with ``w = 1/(1 + eps_M^2)``, ``d = 1 - 2w`` and ``1 - d^2 = 4 eps_M^2 w^2``, the bracket
+    is ``eps_M (2/3) w^2``, so that ``F_yS = -f23 phi / (1 + eps_M^2)^2``: Kalker's linear spin force, reduced as
+    the creepage saturates the contact (no division by s_c; a test checks it against Polach's form).
     """
     k_m = 1.0 + 6.3 * (1.0 - np.exp(-a / b))
-    e = (8.0 / (3.0 * k_m * a)) * f23 * s_c / (mu * N)
-    E = e * e
-    P = 1.0 + E
-    d = 1.0 - 2.0 / P
-    g = d * d * (0.5 - d / 3.0) - 1.0 / 6.0 + (8.0 / 3.0) * E / (P * P * P)
-    return -1.5 * f23 * phi * g
+    e = s_c * ((8.0 / (3.0 * k_m * a)) * f23) / limit
+    P = 1.0 + e * e
+    return -(f23 * phi) / (P * P)
 
 
 #: The creep laws by name (the CLI's ``--creep``).

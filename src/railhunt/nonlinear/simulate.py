@@ -174,7 +174,6 @@ def integrate(
         raise RailhuntError(f"initial state must have {2 * n} entries ([q, q']), got {x.shape}")
     flat = isinstance(track, FlatTrack)
     n_in = len(vehicle.model.inputs)
-    zero_eta = np.zeros(n_in)
 
     def v_of(tt):
         return speed - deceleration * tt
@@ -182,8 +181,8 @@ def integrate(
     def s_of(tt):
         return speed * tt - 0.5 * deceleration * tt * tt
 
-    def eta_of(tt):
-        return zero_eta if flat else track.alignment(s_of(tt) + pos + s0)
+    def eta_of(tt):  # None: a perfect track (the force evaluation then skips the inputs)
+        return None if flat else track.alignment(s_of(tt) + pos + s0)
 
     def rhs(tt, xx):
         return vehicle.rhs(xx, eta_of(tt), v_of(tt))
@@ -198,7 +197,7 @@ def integrate(
 
         def linearise(tt, xx):
             if autonomous:
-                return vehicle.linearise(xx, zero_eta, speed)
+                return vehicle.linearise(xx, None, speed)
             later = (tau, eta_of(tt + tau), v_of(tt + tau))
             return vehicle.linearise(xx, eta_of(tt), v_of(tt), later=later)
 

@@ -96,7 +96,7 @@ class Vehicle:
         return np.einsum("ij,...j->...i", self._Minv, F - qd @ self.C_D.T - q @ self.K_V.T)
 
     def rhs(self, x, eta, v) -> np.ndarray:
-        """x' for one state x = [q, q'] (fast path of the integrator)."""
+        """x' for one state x = [q, q'] (fast path of the integrator); ``eta`` None is a perfect track."""
         n = self._n
         lat, yaw = self.wheelrail.state_forces(x, eta, v)
         out = np.empty(2 * n)
@@ -132,8 +132,10 @@ class Vehicle:
         if later is None:
             E, V = eta, v
         else:
-            E = np.repeat(np.asarray(eta, dtype=float)[None, :], rows, axis=0)
-            E[5] = later[1]
+            E = None  # a perfect track
+            if eta is not None:
+                E = np.repeat(np.asarray(eta, dtype=float)[None, :], rows, axis=0)
+                E[5] = later[1]
             V = np.full(rows, float(v))
             V[5] = later[2]
         lat, yaw = wr.state_forces(X, E, V)  # (rows, nw)

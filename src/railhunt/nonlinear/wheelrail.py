@@ -250,7 +250,7 @@ class WheelRail:
             if v.ndim:
                 v = v[..., None]
             rv = 1.0 / v
-        u = y - eta_w
+        u = y if eta_w is None else y - eta_w
         g = self.geometry(u)  # r_L, r_R, delta_L, delta_R
         d = g[2:]
         c = np.cos(d)
@@ -269,9 +269,9 @@ class WheelRail:
         Fx, Fy, Mz = LAWS[self.law](xi_x, (yd * rv - psi) / c, phi, N, mu=self.mu, **self.coefficients, **opts)
         # lateral forces of the rails on each wheel: creep, and the normal force -Q tan(delta_L), +Q tan(delta_R)
         side = Fy * c
-        t = s / c
-        side[0] -= self.Q * t[0]
-        side[1] += self.Q * t[1]
+        Qt = self.Q * (s / c)
+        side[0] -= Qt[0]
+        side[1] += Qt[1]
         if self.flange == "spring":
             over = np.abs(u) - self.flange_clearance
             flange = -np.sign(u) * self.flange_stiffness * np.maximum(over, 0.0)
@@ -282,10 +282,14 @@ class WheelRail:
         return u, side, yaw, Fx, Fy, N, d
 
     def state_forces(self, x, eta, v):
-        """:meth:`forces` at states x = [q, q'] (..., 2n), with one gather of the wheelsets' coordinates."""
+        """:meth:`forces` at states x = [q, q'] (..., 2n), with one gather of the wheelsets' coordinates.
+
+        ``eta`` None stands for a perfect track (all inputs zero).
+        """
         w = x[..., self._xidx]
         w = w.reshape(w.shape[:-1] + (4, self.iy.size))
-        _, side, yaw, *_ = self._kernel(w[..., 0, :], w[..., 1, :], w[..., 2, :], w[..., 3, :], eta[..., self.ieta], v)
+        eta_w = None if eta is None else eta[..., self.ieta]
+        _, side, yaw, *_ = self._kernel(w[..., 0, :], w[..., 1, :], w[..., 2, :], w[..., 3, :], eta_w, v)
         return side[0] + side[1], yaw
 
     def forces(self, q, qd, eta, v):
