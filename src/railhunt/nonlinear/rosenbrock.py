@@ -169,11 +169,11 @@ def rosenbrock(
                 rhs += (gamma_i[i] * h * h) * ft
             k[i] = Winv @ rhs
         x_new = x + b @ k
-        if not np.all(np.isfinite(x_new)):
+        if not math.isfinite(float(x_new.sum())):
             err = math.inf
         else:
-            scale = atol + rtol * np.maximum(np.abs(x[sel]), np.abs(x_new[sel]))
-            err = float(np.sqrt(np.mean(((e @ k[:, sel]) / scale) ** 2)))
+            r = (e @ k[:, sel]) / (atol + rtol * np.maximum(np.abs(x[sel]), np.abs(x_new[sel])))
+            err = math.sqrt(float(r @ r) / r.size)
         if err > 1.0:
             stats["rejected"] += 1
             rejected = True
