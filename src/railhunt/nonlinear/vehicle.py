@@ -114,10 +114,30 @@ class Vehicle:
         return self.linearise(x, eta, v, h=h)[1]
 
     def linearise(self, x, eta, v, *, h: float = 1e-7, later=None):
-        """x', d x'/d x and (with ``later = (dt, eta2, v2)``) d x'/dt, in one vectorised force evaluation.
+        """x', d x'/d x and (with ``later``) d x'/dt, in one vectorised force evaluation.
 
-        ``later`` gives the inputs and speed at t + dt: the time derivative of the wheel-rail forces at
-        fixed state (track inputs, a speed ramp) is then their forward difference.
+        Parameters
+        ----------
+        x : numpy.ndarray
+            State [q, q'] (2n,), SI.
+        eta : numpy.ndarray or None
+            Track inputs (n_inputs,), m; None for a perfect track.
+        v : float
+            Speed, m/s.
+        h : float, optional
+            Finite-difference step of the lateral displacements, m (yaw 0.1 h rad, rates times v).
+        later : (float, numpy.ndarray or None, float), optional
+            ``(dt, eta2, v2)``: inputs and speed at t + dt; the time derivative of the wheel-rail forces
+            at fixed state (track inputs, a speed ramp) is then their forward difference.
+
+        Returns
+        -------
+        f : numpy.ndarray
+            x' (2n,).
+        J : numpy.ndarray
+            d x'/d x (2n, 2n): the suspension part exact, the wheel-rail part by one-sided differences.
+        f_t : numpy.ndarray or None
+            d x'/dt at fixed state (None without ``later``).
         """
         n = self._n
         wr = self.wheelrail
