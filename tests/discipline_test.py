@@ -90,9 +90,9 @@ FORWARDERS = {
     "railhunt.studies.batch.critical_rows",
     # the nonlinear front ends forward the creep law's or the integrator's options to explicit signatures
     "railhunt.io.nonlinear.plot_creep_laws",
-    "railhunt.nonlinear.critical.ramp",
-    "railhunt.nonlinear.critical.continuation",
-    "railhunt.nonlinear.critical.limit_cycle",
+    "railhunt.nonlinear.deceleration.ramp",
+    "railhunt.nonlinear.stepping.continuation",
+    "railhunt.nonlinear.limitcycle.limit_cycle",
     "railhunt.nonlinear.simulate.simulate",
     "railhunt.nonlinear.creep.creep_forces",  # -> critical_speed(vmin=..., vmax=..., step=..., tol=...), explicit
 }

@@ -1,0 +1,173 @@
+"""The bifurcation diagram as data: its points, the nonlinear critical-speed result and the Hopf point.
+
+The centred running's stability at each speed is that of its linearisation: the eigenvalues of the
+Jacobian of the nonlinear vehicle at the centred position. Its lowest loss of stability is the Hopf
+point, the linear critical speed, from which the limit-cycle branch starts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+
+import numpy as np
+from scipy.optimize import brentq
+
+from railhunt.errors import RailhuntError
+
+__all__ = ["CyclePoint", "NonlinearCriticalSpeed", "centred_abscissa", "hopf_speed", "initial_state", "run_settings"]
+
+
+def _plain(value):
+    """``value`` JSON-ready: arrays and tuples as lists, results by their ``to_dict()``, dicts entry by entry."""
+    if hasattr(value, "to_dict"):
+        return value.to_dict()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, (tuple, list)):
+        return [_plain(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    return value
+
+
+def _fields_dict(obj) -> dict:
+    return {f.name: _plain(getattr(obj, f.name)) for f in fields(obj)}
+
+
+@dataclass(frozen=True)
+class CyclePoint:
+    """One point of the bifurcation diagram: a solution found at ``speed`` (m/s).
+
+    ``amplitude`` is half the peak-to-peak lateral displacement of the leading wheelset relative to
+    the track (m), ``amplitudes`` that of every wheelset, ``period`` the cycle's period (s, None for
+    the centred running).
+    """
+
+    speed: float
+    amplitude: float
+    period: float | None
+    stable: bool
+    branch: str  # "limit cycle" | "centred"
+    amplitudes: tuple[float, ...] = ()
+
+    def to_dict(self) -> dict:
+        """The fields, JSON-ready."""
+        return _fields_dict(self)
+
+
+@dataclass(frozen=True)
+class NonlinearCriticalSpeed:
+    """Result of :func:`~railhunt.nonlinear.critical.continuation` or :func:`~railhunt.nonlinear.critical.ramp` (SI)."""
+
+    method: str
+    linear_critical_speed: float | None
+    nonlinear_critical_speed: float | None
+    branches: tuple[CyclePoint, ...] = ()
+    ramp: dict = field(default_factory=dict)
+    settings: dict = field(default_factory=dict)
+
+    @property
+    def fold_speed(self) -> float | None:
+        """The nonlinear critical speed (the fold of the cycle branch), m/s."""
+        return self.nonlinear_critical_speed
+
+    def to_dict(self) -> dict:
+        """The fields (and ``fold_speed``, ``hopf_speed``), JSON-ready."""
+        return {**_fields_dict(self), "fold_speed": self.fold_speed, "hopf_speed": self.linear_critical_speed}
+
+
+def centred_abscissa(vehicle, v: float) -> float:
+    """The largest real part of the eigenvalues of the Jacobian at the centred position, 1/s.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The nonlinear vehicle.
+    v : float
+        Speed, m/s.
+
+    Returns
+    -------
+    float
+        Negative where the centred running is stable, 1/s.
+    """
+    n = vehicle.n
+    J = vehicle.jacobian(np.zeros(2 * n), np.zeros(len(vehicle.model.inputs)), v)
+    return float(np.max(np.linalg.eigvals(J).real))
+
+
+def hopf_speed(vehicle, vmin: float = 1.0, vmax: float = 150.0, step: float = 0.5) -> float | None:
+    """The lowest speed at which the centred running loses stability (linearisation at the centre), m/s.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The nonlinear vehicle.
+    vmin, vmax, step : float
+        Sweep of the spectral abscissa of the Jacobian at the centre, refined by Brent's method.
+
+    Returns
+    -------
+    float or None
+        None if the centred running is stable up to ``vmax``.
+
+    Examples
+    --------
+    >>> import railhunt
+    >>> from railhunt.nonlinear.vehicle import vehicle
+    >>> m = railhunt.load_model("wheelset")
+    >>> round(hopf_speed(vehicle(m, m.parameters()), 30.0, 100.0), 2)  # the linear critical speed
+    63.87
+    """
+    speeds = np.arange(vmin, vmax + 0.5 * step, step)
+    prev = None
+    for v in speeds:
+        s = centred_abscissa(vehicle, float(v))
+        if prev is not None and prev[1] < 0 <= s:
+            return float(brentq(lambda x: centred_abscissa(vehicle, x), prev[0], float(v), xtol=1e-4))
+        if prev is None and s >= 0:
+            return float(v)
+        prev = (float(v), s)
+    return None
+
+
+def initial_state(vehicle, disturbance: dict | None) -> np.ndarray:
+    """The state [q, q'] of the centred vehicle with the displacements of ``disturbance``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The nonlinear vehicle.
+    disturbance : dict or None
+        Coordinate name -> displacement (m or rad); None or empty: 6 mm of the leading wheelset's
+        lateral coordinate.
+
+    Returns
+    -------
+    numpy.ndarray
+        The initial state, 2 n entries (SI).
+    """
+    coords = vehicle.model.coordinates
+    x = np.zeros(2 * vehicle.n)
+    for name, value in (disturbance or {coords[int(vehicle.wheelrail.iy[0])]: 0.006}).items():
+        if name not in coords:
+            raise RailhuntError(f"disturbance: unknown coordinate {name!r} of model {vehicle.model.name!r}")
+        x[coords.index(name)] = float(value)
+    return x
+
+
+def run_settings(vehicle) -> dict:
+    """The wheel-rail settings of ``vehicle`` a result records: contact, creep law, friction, flange.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The nonlinear vehicle.
+
+    Returns
+    -------
+    dict
+        ``contact`` (name), ``creep`` (law), ``friction`` (coefficient), ``flange`` (kind).
+    """
+    wr = vehicle.wheelrail
+    return {"contact": wr.geometry.name, "creep": wr.law, "friction": wr.mu, "flange": wr.flange}
