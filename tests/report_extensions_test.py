@@ -1,20 +1,167 @@
-"""The report's nonlinear section quotes the README; it must not carry a number the README does not give."""
+"""The report's nonlinear hunting shows what its computation returns, and computes what ``nonlinear`` asks.
+
+The computation (Hopf point, continuation, ramp, EN 14363 runs) is replaced by fakes that return
+sentinel numbers no real run gives; the report's tables must show exactly those, the assessment
+speeds must be the stated factors of the sentinel critical speeds, and ``"fast"`` must leave the
+S1002/60E1 continuation out.
+"""
 
 from __future__ import annotations
 
-from pathlib import Path
+import dataclasses
+import types
 
-from railhunt.reproduction.extensions import NONLINEAR_README
+import numpy as np
+import pytest
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+import railhunt
+from railhunt.errors import RailhuntError
+from railhunt.nonlinear.assessment import StabilityAssessment
+from railhunt.nonlinear.bifurcation import CyclePoint, NonlinearCriticalSpeed
+from railhunt.reproduction import hunting
+from railhunt.reproduction.claims import Claim, judge_nonlinear
+from railhunt.reproduction.hunting_tables import hunting_sections
+
+HOPF = {"conical": 24.1111, "S1002/60E1": 35.2222}
+FOLD = {"conical": 23.4567, "S1002/60E1": 27.7771}
+RAMP = {"conical": 19.8765, "S1002/60E1": 26.5432}
+#: sum Y rms (N) of the fake runs: below the limit at 0.9 x, above it at 1.1 x.
+SUM_Y = {0.9: 1234.0, 1.1: 30000.0}
 
 
-def test_the_quoted_nonlinear_numbers_are_the_readmes():
-    import re
+@pytest.fixture(scope="module")
+def coach():
+    m = railhunt.load_model("coach17")
+    return m, m.parameters()
 
-    text = README.read_text(encoding="utf-8")
-    section = text.split("## Nonlinear hunting", 1)[1].split("\n## ", 1)[0]
-    for row in NONLINEAR_README:
-        for cell in row[1:]:
-            for number in re.findall(r"\d+\.\d+ m/s(?:\^2)?|\d+\.\d+ mm", cell):
-                assert number.replace("^2", "²") in section, number
+
+@pytest.fixture
+def fake(monkeypatch):
+    """Fakes of every computation :mod:`railhunt.reproduction.hunting` calls; returns the calls made."""
+    calls = {"continuation": [], "ramp": [], "simulate": []}
+
+    def vehicle(model, params, *, contact, flange, creep, friction):
+        name = "conical" if contact == "conical" else "S1002/60E1"
+        assert (flange, creep, friction) == ({"conical": "spring"}.get(name, "geometry"), "she", 0.3)
+        iy = np.array([model.coordinates.index("y1")])
+        return types.SimpleNamespace(name=name, wheelrail=types.SimpleNamespace(iy=iy))
+
+    def continuation(veh, **settings):
+        calls["continuation"].append((veh.name, settings))
+        cycles = tuple(
+            CyclePoint(v, a, 0.3, True, "limit cycle", (a, 0.0045, 1e-4, 1e-4))
+            for v, a in ((FOLD[veh.name], 0.00123), (30.0, 0.0031))
+        )
+        centred = (CyclePoint(20.0, 0.0, None, True, "centred"), CyclePoint(40.0, 0.0, None, False, "centred"))
+        return NonlinearCriticalSpeed("continuation", HOPF[veh.name], FOLD[veh.name], cycles + centred, {}, settings)
+
+    def ramp(veh, vstart, vend, rate, *, method):
+        calls["ramp"].append((veh.name, vstart, vend, rate))
+        data = {"speed": np.array([vstart, RAMP[veh.name], vend]), "amplitude": np.array([3e-3, 1e-3, 1e-4])}
+        settings = {"vstart": vstart, "vend": vend, "rate": rate}
+        return NonlinearCriticalSpeed("ramp", HOPF[veh.name], RAMP[veh.name], (), data, settings)
+
+    def simulate(veh, speed, *, duration, dt, disturb, method):
+        calls["simulate"].append((veh.name, speed, disturb))
+        return types.SimpleNamespace(speed=speed, name=veh.name)
+
+    def assess(response, model, params):
+        factor = 0.9 if len(calls["simulate"]) % 2 else 1.1  # each contact runs 0.9 x, then 1.1 x
+        return StabilityAssessment(response.speed, 3.21, (SUM_Y[factor], 1000.0), 22083.0, (0.5, 0.4), 5.77)
+
+    monkeypatch.setattr(hunting, "vehicle", vehicle)
+    monkeypatch.setattr(hunting, "hopf_speed", lambda veh, vmin, vmax: HOPF[veh.name])
+    monkeypatch.setattr(hunting, "continuation", continuation)
+    monkeypatch.setattr(hunting, "ramp", ramp)
+    monkeypatch.setattr(hunting, "simulate", simulate)
+    monkeypatch.setattr(hunting, "assess", assess)
+    return calls
+
+
+def _rows(sections, word):
+    return next(s for s in sections if word in s["title"])["rows"]
+
+
+def test_the_tables_show_the_computed_numbers(coach, fake):
+    m, p = coach
+    results = hunting.gather_hunting(m, p, table=None, mode="full")
+    assert [h.contact for h in results] == ["conical", "S1002/60E1"]
+    assert [c[0] for c in fake["continuation"]] == ["conical", "S1002/60E1"]
+    assert fake["continuation"][0][1] == hunting.CONTINUATION
+    sections = hunting_sections(results)
+    summary = {r[0]: r for r in _rows(sections, "linear against the nonlinear")}
+    for contact in HOPF:
+        row = summary[contact]
+        assert row[1].startswith(f"{HOPF[contact]:.2f} m/s")
+        assert row[2].startswith(f"{FOLD[contact]:.2f} m/s") and "cycle 1.23 mm at the fold" in row[2]
+        assert row[3].startswith(f"{RAMP[contact]:.2f} m/s")
+        assert row[4] == f"{(RAMP[contact] / FOLD[contact] - 1) * 100:+.1f} %"
+        assert row[5] == f"{FOLD[contact] / HOPF[contact]:.3f} (continuation)"
+    cycles = _rows(sections, "stable limit cycles")
+    assert ("S1002/60E1", f"{FOLD['S1002/60E1']:.2f}", "1.23, 4.50, 0.10, 0.10", "0.300") in cycles
+    # the EN 14363 runs are at 0.9 and 1.1 x the fold, from 6 mm of the leading wheelset
+    speeds = {(name, round(v, 6)) for name, v, _ in fake["simulate"]}
+    assert speeds == {(c, round(f * FOLD[c], 6)) for c in FOLD for f in (0.9, 1.1)}
+    assert all(d == {"y1": 0.006} for _, _, d in fake["simulate"])
+    verdicts = [(r[0], r[1].split(" m/s")[0], r[3], r[-1]) for r in _rows(sections, "EN 14363")]
+    assert ("S1002/60E1", f"{1.1 * FOLD['S1002/60E1']:.2f}", "30.00", "UNSTABLE") in verdicts
+    assert ("conical", f"{0.9 * FOLD['conical']:.2f}", "1.23", "stable") in verdicts
+
+
+def test_fast_leaves_the_s1002_continuation_out(coach, fake):
+    m, p = coach
+    results = hunting.gather_hunting(m, p, table=None, mode="fast")
+    assert [c[0] for c in fake["continuation"]] == ["conical"]
+    s1002 = results[1]
+    assert s1002.continuation is None and s1002.basis == "ramp"
+    assert s1002.nonlinear_critical_speed == RAMP["S1002/60E1"]
+    speeds = sorted(v for name, v, _ in fake["simulate"] if name == "S1002/60E1")
+    assert speeds == pytest.approx([0.9 * RAMP["S1002/60E1"], 1.1 * RAMP["S1002/60E1"]])
+    row = {r[0]: r for r in _rows(hunting_sections(results), "linear against the nonlinear")}["S1002/60E1"]
+    assert row[2].startswith("not computed") and row[5].endswith("(ramp)")
+    assert [c[0] for c in fake["ramp"]] == ["conical", "S1002/60E1"]
+
+
+def test_off_computes_nothing_and_an_unknown_mode_is_refused(coach, fake, tmp_path):
+    m, p = coach
+    assert hunting.gather_hunting(m, p, table=None, mode="off") == ()
+    assert hunting_sections(()) == []
+    assert not any(fake.values())
+    with pytest.raises(RailhuntError, match="'fll' is not one of full, fast, off"):
+        hunting.gather_hunting(m, p, table=None, mode="fll")
+    from railhunt.reproduction.report import build_report
+
+    with pytest.raises(RailhuntError, match="nonlinear: 'fll'"):
+        build_report(m, p, tmp_path / "r", quick=True, nonlinear="fll")
+    assert not (tmp_path / "r").exists()
+
+
+def test_section_7_is_judged_on_the_computed_speeds(coach, fake):
+    m, p = coach
+    claim = Claim("sec7-nonlinear", "section 7", "text", "linear > non-linear", "-", "-", "cannot be checked", "x")
+    other = Claim("sec1", "section 1", "text", "f ~ v", "-", "-", "agrees", "y")
+    assert judge_nonlinear([claim, other], ()) == [claim, other]
+    results = hunting.gather_hunting(m, p, table=None, mode="full")
+    judged = judge_nonlinear([claim, other], results)
+    assert judged[1] == other
+    assert judged[0].verdict == "agrees" and f"{FOLD['S1002/60E1']:.2f} m/s (continuation)" in judged[0].railhunt
+    above = [dataclasses.replace(h, hopf_speed=20.0) for h in results]  # a Hopf point below the fold
+    assert judge_nonlinear([claim], above)[0].verdict == "differs"
+
+
+@pytest.mark.slow
+@pytest.mark.long
+def test_the_report_shows_the_computed_nonlinear_hunting(coach, fake, tmp_path):
+    """The whole report (quick grids, nonlinear="full" with the fakes): tables, figures and the section 7 claim."""
+    from railhunt.reproduction.report import build_report
+
+    m, p = coach
+    report = build_report(m, p, tmp_path / "r", quick=True, nonlinear="full")
+    md = report.markdown.read_text(encoding="utf-8")
+    html = report.html.read_text(encoding="utf-8")
+    for text in ("## Nonlinear hunting: the linear against the nonlinear critical speed", "## Nonlinear hunting: EN"):
+        assert text in md
+    assert f"{FOLD['S1002/60E1']:.2f} m/s" in md and f"{FOLD['S1002/60E1']:.2f} m/s" in html
+    for stem in ("bifurcation_conical", "bifurcation_s1002", "ramp_conical", "ramp_s1002", "creep_laws"):
+        assert (report.folder / "figures" / f"{stem}.png").stat().st_size > 5000
+    assert next(c for c in report.claims if c.id == "sec7-nonlinear").verdict == "agrees"

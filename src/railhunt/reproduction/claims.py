@@ -17,7 +17,17 @@ from railhunt.model.units import format_quantity as _q
 from railhunt.reproduction import paper
 from railhunt.studies.study import StudyResult, study
 
-__all__ = ["Claim", "PaperStudy", "paper_studies", "study_claims", "judge", "judge_calibration", "TYPICAL", "VERDICTS"]
+__all__ = [
+    "Claim",
+    "PaperStudy",
+    "paper_studies",
+    "study_claims",
+    "judge",
+    "judge_calibration",
+    "judge_nonlinear",
+    "TYPICAL",
+    "VERDICTS",
+]
 
 #: The verdicts a claim can get.
 VERDICTS = ("agrees", "differs", "cannot be checked")
@@ -312,3 +322,35 @@ def judge(ev) -> list[Claim]:
     linear = "railhunt's model is linear (Kalker's linear creep, no flange contact)"
     rows.append(_row("sec7-nonlinear", "-", "-", VERDICTS[2], linear))
     return rows
+
+
+def judge_nonlinear(claims: list[Claim], hunting) -> list[Claim]:
+    """``claims`` with section 7's "linear above non-linear" judged on the computed nonlinear hunting.
+
+    Parameters
+    ----------
+    claims : list of Claim
+        From :func:`judge` (where the claim cannot be checked on the linear model).
+    hunting : sequence of ContactHunting
+        From :func:`railhunt.reproduction.hunting.gather_hunting`; empty leaves ``claims`` as they are.
+
+    Returns
+    -------
+    list of Claim
+        The same rows, the ``sec7-nonlinear`` one judged: it agrees when every contact's nonlinear
+        critical speed lies below its Hopf point.
+    """
+    pairs = [(h.contact, h.hopf_speed, h.nonlinear_critical_speed, h.basis) for h in hunting]
+    if not pairs or not all(lin and nl for _, lin, nl, _ in pairs):
+        return list(claims)
+    text = "; ".join(f"{c}: {nl:.2f} m/s ({basis}) against {lin:.2f} m/s" for c, lin, nl, basis in pairs)
+    below = all(nl < lin for _, lin, nl, _ in pairs)
+    row = _row(
+        "sec7-nonlinear",
+        text,
+        "non-linear below linear" if below else "non-linear not below linear",
+        VERDICTS[0] if below else VERDICTS[1],
+        "coach17 with saturating (Shen-Hedrick-Elkins) creep and flange contact, computed in the report's "
+        "nonlinear hunting section: the Hopf point of the centred running against the nonlinear critical speed",
+    )
+    return [row if c.id == "sec7-nonlinear" else c for c in claims]

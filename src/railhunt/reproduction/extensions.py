@@ -3,9 +3,8 @@
 Each section is computed once here (numbers as data) and drawn by the plotting functions of
 :mod:`railhunt.io.plots_contact`, :mod:`railhunt.io.plots_comfort` and :mod:`railhunt.io.nonlinear`.
 Sources: EN 15302 (conicity), Kalker 1990 (creep coefficients), EN 12299 and Sperling (comfort). The
-nonlinear section (only without ``--quick``) computes one deceleration ramp with conical contact (about a
-minute) and quotes the continuation's numbers from the README's "Nonlinear hunting" section, marked as
-not recomputed (a continuation takes minutes).
+nonlinear hunting (:mod:`railhunt.reproduction.hunting`: Hopf point, continuation, ramp and EN 14363 on
+conical wheels and on S1002/60E1) is computed unless ``quick`` or ``nonlinear="off"``.
 """
 
 from __future__ import annotations
@@ -14,11 +13,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from railhunt.comfort.ride import ComfortCurve, comfort_vs_speed
+from railhunt.comfort.indices import ComfortIndices, signal_comfort
+from railhunt.comfort.ride import ComfortCurve, PointComfort, comfort_at, comfort_vs_speed
 from railhunt.contact.conicity import ConicityCurve, equivalent_conicity
 from railhunt.contact.geometry import ContactTable, contact_table
 from railhunt.contact.linear import contact_parameters
+from railhunt.reproduction.hunting import ContactHunting, gather_hunting
+from railhunt.reproduction.hunting_tables import hunting_sections
 from railhunt.response.frf import FrequencyResponse, frf
+from railhunt.response.spectra import simulated_outputs
 from railhunt.studies.quasilinear import QuasiLinearResult, critical_speed_vs_amplitude
 
 __all__ = [
@@ -28,8 +31,7 @@ __all__ = [
     "CONTACT",
     "CONICITY_AMPLITUDES",
     "FRF_FACTOR",
-    "NONLINEAR_README",
-    "RAMP",
+    "SIGNAL",
 ]
 
 #: The wheel/rail pair of the report (issue 12): S1002 on 60E1 at 1:40, gauge 1.435 m, flange-back 1.360 m.
@@ -38,18 +40,8 @@ CONTACT = {"wheel": "S1002", "rail": "60E1", "inclination": 1 / 40, "gauge": 1.4
 CONICITY_AMPLITUDES = tuple(k * 1e-3 for k in range(1, 7))
 #: The FRF is taken at this fraction of the linear critical speed.
 FRF_FACTOR = 0.8
-#: The report's ramp (m/s, m/s^2): about a minute of computing, so only without --quick.
-RAMP = {"vstart": 30.0, "vend": 15.0, "rate": 0.5}
-#: README "Nonlinear hunting", coach17 (Table 1), SHE creep, mu = 0.3, model creep coefficients: quoted, not computed.
-NONLINEAR_README = (
-    (
-        "conical gamma = 0.14, flange spring",
-        "24.18 m/s",
-        "23.1 m/s (cycle 7.1 mm at the fold)",
-        "22.9 m/s at 0.05 m/s^2",
-    ),
-    ("S1002/60E1 1:40, flange geometry", "35.18 m/s", "27.8 m/s (cycle 2.8 mm)", "28.0 m/s at 0.05 m/s^2"),
-)
+#: The simulated comfort signal: floor over bogie 2 at FRF_FACTOR x the critical speed, ERRI low, seed 0.
+SIGNAL = {"point": "floor over bogie 2", "track": "erri-low", "duration": 60.0, "warmup": 150.0, "seed": 0}
 
 
 @dataclass(frozen=True, eq=False)
@@ -63,8 +55,9 @@ class Extras:
     frf: FrequencyResponse
     comfort: list[ComfortCurve]
     critical_speed: float
-    nonlinear: bool
-    ramp: object = None
+    signal: ComfortIndices
+    signal_spectral: PointComfort
+    hunting: tuple[ContactHunting, ...] = ()
     sections: list[dict] = field(default_factory=list)
 
     def to_dict(self) -> dict:
@@ -75,8 +68,8 @@ class Extras:
             "quasilinear": self.quasilinear.to_dict(),
             "frf_speed": self.frf.speed,
             "comfort": [c.to_dict() for c in self.comfort],
-            "nonlinear_from_readme": self.nonlinear,
-            "ramp": None if self.ramp is None else self.ramp.to_dict(),
+            "signal": self.signal.to_dict(),
+            "hunting": [h.to_dict() for h in self.hunting],
         }
 
 
@@ -151,46 +144,44 @@ def _comfort_sections(response, curves, v_cr) -> list[dict]:
     ]
 
 
-def _nonlinear_sections(result) -> list[dict]:
-    v_nl = result.nonlinear_critical_speed
-    ramp_row = (
-        "conical gamma = 0.14, flange spring",
-        f"{RAMP['vstart']:g} to {RAMP['vend']:g} m/s at {RAMP['rate']:g} m/s^2",
-        f"{result.linear_critical_speed:.2f} m/s",
-        f"{v_nl:.2f} m/s" if v_nl else "none in the ramp",
-    )
-    readme_intro = (
-        'A continuation takes minutes, so the report quotes the README\'s "Nonlinear hunting" section: '
-        "coach17 (Table 1), Shen-Hedrick-Elkins creep, mu = 0.3, model creep coefficients. The creep laws "
-        "are drawn in the figures."
-    )
-    return [
-        {
-            "title": "Nonlinear hunting: a deceleration ramp, computed here",
-            "intro": "coach17 (Table 1), conical contact, Shen-Hedrick-Elkins creep, mu = 0.3, flange spring "
-            "(railhunt.nonlinear.ramp, about a minute). A ramp at this rate lags the fold of the limit-cycle "
-            "branch (the cycle of this coach decays slowly below the fold); the continuation below is the "
-            "better number.",
-            "header": ["contact", "ramp", "linear critical speed (Hopf)", "the oscillation dies at"],
-            "rows": [ramp_row],
-        },
-        {
-            "title": "Nonlinear hunting (from the README, not recomputed here)",
-            "intro": readme_intro,
-            "header": ["contact", "linear critical speed (Hopf)", "nonlinear, continuation (fold)", "slow ramp"],
-            "rows": list(NONLINEAR_README),
-        },
+def _signal_section(signal: ComfortIndices, spectral: PointComfort, speed: float) -> dict:
+    """EN 12299 and Sperling of a simulated signal, beside the spectral values at the same speed and point."""
+    point = spectral.points[SIGNAL["point"]]
+    windows = ", ".join(f"{c:.3f}" for c in signal.cc_y)
+    rows = [
+        ("Sperling Wz (lateral)", f"{signal.wz:.3f}", f"{point.wz:.3f}"),
+        ("EN 12299 C_Cy per 5 s window (m/s^2)", windows, f"{point.cc_y[0]:.4f} (stationary)"),
+        ("C_Cy 95th percentile (m/s^2)", f"{signal.cc_y_p95:.4f}", f"{point.cc_y_p95:.4f} (Gaussian estimate)"),
+        ("N_MV lateral term 6 a_YP95", f"{signal.n_mv_lateral:.3f}", f"{point.n_mv_lateral:.3f}"),
+        ("rms acceleration (m/s^2)", f"{signal.rms_acceleration:.4f}", f"{point.rms_acceleration:.4f}"),
     ]
+    return {
+        "title": "Ride comfort of a 60 s simulated signal",
+        "intro": f"The lateral acceleration of the {SIGNAL['point']} at {speed:.2f} m/s ({FRF_FACTOR} x the critical "
+        f"speed) on a random {SIGNAL['track']} track (seed {SIGNAL['seed']}), {SIGNAL['duration']:g} s after "
+        f"{SIGNAL['warmup']:g} s of run-in (railhunt.response.spectra.simulated_outputs), rated as a measured "
+        "signal (railhunt.comfort.signal_comfort), beside the spectral values at the same point and speed.",
+        "header": ["index", "60 s signal", "spectrum"],
+        "rows": rows,
+    }
 
 
-def _ramp(model, params):
-    from railhunt.nonlinear import ramp, vehicle
+def _signal(model, params, speed: float) -> tuple[ComfortIndices, PointComfort]:
+    t, y, _ = simulated_outputs(
+        model,
+        params,
+        speed,
+        SIGNAL["track"],
+        [SIGNAL["point"]],
+        duration=SIGNAL["duration"],
+        warmup=SIGNAL["warmup"],
+        seed=SIGNAL["seed"],
+        periodic=False,
+    )
+    return signal_comfort(t, y[:, 0]), comfort_at(model, params, speed, SIGNAL["track"])
 
-    veh = vehicle(model, params, contact="conical", creep="she", flange="spring")
-    return ramp(veh, RAMP["vstart"], RAMP["vend"], RAMP["rate"])
 
-
-def gather_extras(model, params, critical_speed: float, *, quick: bool = False) -> Extras:
+def gather_extras(model, params, critical_speed: float, *, quick: bool = False, nonlinear: str | None = None) -> Extras:
     """Compute the contact, frequency-response/comfort and (without ``quick``) nonlinear sections.
 
     Parameters
@@ -200,14 +191,18 @@ def gather_extras(model, params, critical_speed: float, *, quick: bool = False) 
     critical_speed : float
         The model's linear critical speed, m/s.
     quick : bool
-        Fewer amplitudes and speeds, and no nonlinear section.
+        Fewer amplitudes and speeds, and (unless ``nonlinear`` says otherwise) no nonlinear section.
+    nonlinear : {"full", "fast", "off"}, optional
+        What :func:`railhunt.reproduction.hunting.gather_hunting` computes; default ``"off"`` with
+        ``quick``, else ``"full"``.
 
     Returns
     -------
     Extras
         The numbers and the sections' rows.
     """
-    table = contact_table(**CONTACT)
+    mode = nonlinear or ("off" if quick else "full")
+    table = contact_table(**CONTACT, radius=float(params["r0"]))
     conicity = equivalent_conicity(table, CONICITY_AMPLITUDES)
     cp = contact_parameters(table, 0.003, float(params["Q"]))
     amplitudes = np.array([2e-3, 3e-3, 4e-3, 6e-3]) if quick else np.arange(1e-3, 8.0001e-3, 0.5e-3)
@@ -215,12 +210,12 @@ def gather_extras(model, params, critical_speed: float, *, quick: bool = False) 
     response = frf(model, params, FRF_FACTOR * critical_speed)
     speeds = np.arange(2.0, 0.95 * critical_speed, 4.0 if quick else 1.0)  # whole m/s: rows print exactly
     curves = [comfort_vs_speed(model, params, speeds, track) for track in ("erri-low", "erri-high")]
+    signal, spectral = _signal(model, params, FRF_FACTOR * critical_speed)
     sections = _contact_section(conicity, cp, ql) + _comfort_sections(response, curves, critical_speed)
-    ramp = None
-    if not quick:
-        ramp = _ramp(model, params)
-        sections += _nonlinear_sections(ramp)
-    return Extras(table, conicity, cp, ql, response, curves, critical_speed, not quick, ramp, sections)
+    sections.append(_signal_section(signal, spectral, FRF_FACTOR * critical_speed))
+    hunting = gather_hunting(model, params, table, mode)
+    sections += hunting_sections(hunting)
+    return Extras(table, conicity, cp, ql, response, curves, critical_speed, signal, spectral, hunting, sections)
 
 
 def draw_extras(extras: Extras, figs) -> dict[str, str]:
@@ -238,7 +233,7 @@ def draw_extras(extras: Extras, figs) -> dict[str, str]:
     dict
         Figure stem -> caption.
     """
-    from railhunt.io.nonlinear import plot_creep_laws, plot_ramp
+    from railhunt.io.nonlinear import plot_creep_laws
     from railhunt.io.plots_comfort import plot_comfort_speed, plot_frf
     from railhunt.io.plots_contact import plot_conicity, plot_contact, plot_quasilinear
 
@@ -253,10 +248,10 @@ def draw_extras(extras: Extras, figs) -> dict[str, str]:
     out["frf"] = f"FRF of the floor lateral accelerations at {FRF_FACTOR} x the critical speed"
     plot_comfort_speed(extras.comfort, figs / "comfort", critical_speed=extras.critical_speed)
     out["comfort"] = "Wz and floor acceleration (rms, C_Cy) against speed on ERRI low and high track"
-    if extras.nonlinear:
+    if extras.hunting:
+        from railhunt.reproduction.hunting_tables import draw_hunting
+
         plot_creep_laws(figs / "creep_laws")
         out["creep_laws"] = "creep laws: Kalker linear, Shen-Hedrick-Elkins, Polach"
-    if extras.ramp is not None:
-        plot_ramp(extras.ramp, figs / "ramp", "coach17, conical, SHE creep, flange spring: deceleration ramp")
-        out["ramp"] = f"nonlinear hunting: a deceleration ramp at {RAMP['rate']:g} m/s^2 (conical contact)"
+        out.update(draw_hunting(extras.hunting, figs))
     return out

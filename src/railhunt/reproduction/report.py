@@ -20,10 +20,11 @@ from railhunt.errors import RailhuntError
 from railhunt.io.output import output_folder
 from railhunt.io.plots import plot_axle_speeds, plot_response, plot_root_locus, plot_study
 from railhunt.model.bodies import coordinates_of
-from railhunt.reproduction.claims import TYPICAL, Claim, judge
+from railhunt.reproduction.claims import TYPICAL, Claim, judge, judge_nonlinear
 from railhunt.reproduction.context import report_context
 from railhunt.reproduction.evidence import PAYLOAD, gather
 from railhunt.reproduction.extensions import draw_extras, gather_extras
+from railhunt.reproduction.hunting import MODES
 from railhunt.reproduction.render_html import render_html
 from railhunt.reproduction.render_markdown import render_markdown
 
@@ -86,7 +87,9 @@ def _figures(ev, figs: Path) -> dict[str, str]:
     return out
 
 
-def build_report(model, params, out: str | Path, *, quick: bool = False, command: str = "") -> Report:
+def build_report(
+    model, params, out: str | Path, *, quick: bool = False, nonlinear: str | None = None, command: str = ""
+) -> Report:
     """Compute every row and figure, then write report.html and report.md into ``out`` whole.
 
     Parameters
@@ -96,7 +99,11 @@ def build_report(model, params, out: str | Path, *, quick: bool = False, command
     out : path
         Output folder; written whole or not at all.
     quick : bool
-        Coarser grids and shorter runs (tests).
+        Coarser grids and shorter runs, and no nonlinear hunting unless ``nonlinear`` asks (tests).
+    nonlinear : {"full", "fast", "off"}, optional
+        The nonlinear hunting (:mod:`railhunt.reproduction.hunting`): ``"full"`` computes both contacts'
+        continuations (the default without ``quick``), ``"fast"`` all but the S1002/60E1 continuation,
+        ``"off"`` nothing (the default with ``quick``).
     command : str
         The command that rebuilds this report, for the provenance (see :func:`command_line`).
 
@@ -107,9 +114,11 @@ def build_report(model, params, out: str | Path, *, quick: bool = False, command
     """
     if not _is_coach(model):
         raise RailhuntError(f"the report reproduces the paper's coach: model {model.name!r} is not a coach model")
+    if nonlinear is not None and nonlinear not in MODES:
+        raise RailhuntError(f"nonlinear: {nonlinear!r} is not one of {', '.join(MODES)}")
     ev = gather(model, params, quick=quick)
-    claims = judge(ev)
-    extras = gather_extras(model, params, ev.crit.speed, quick=quick)
+    extras = gather_extras(model, params, ev.crit.speed, quick=quick, nonlinear=nonlinear)
+    claims = judge_nonlinear(judge(ev), extras.hunting)
     with output_folder(out) as tmp:
         figs = tmp / "figures"
         figs.mkdir()
