@@ -164,3 +164,29 @@ def report_crit(model, params) -> float:
     from railhunt.stability.critical import critical_speed
 
     return critical_speed(model.system(params), "exact", 1.0, 150.0).speed
+
+
+def test_the_60s_signal_rows_are_the_signal_comfort_of_that_simulation(report):
+    """Sperling Wz and EN 12299 C_Cy of the simulated signal, beside the spectrum's at the same point and speed."""
+    from railhunt.comfort import comfort_at, signal_comfort
+    from railhunt.model.load import load_model
+    from railhunt.response.spectra import simulated_outputs
+
+    md = report.markdown.read_text(encoding="utf-8")
+    rows = {r[0]: r for r in _md_rows(md, "Ride comfort of a 60 s simulated signal")}
+    model = load_model("coach17")
+    params = model.parameters()
+    v = 0.8 * report_crit(model, params)
+    t, y, _ = simulated_outputs(
+        model, params, v, "erri-low", ["floor over bogie 2"], duration=60.0, seed=0, periodic=False
+    )
+    direct = signal_comfort(t, y[:, 0])
+    assert len(direct.cc_y) == 12  # twelve 5 s windows
+    assert float(rows["Sperling Wz (lateral)"][1]) == pytest.approx(direct.wz, abs=6e-4)
+    windows = [float(x) for x in rows["EN 12299 C_Cy per 5 s window (m/s^2)"][1].split(",")]
+    assert windows == pytest.approx(direct.cc_y, abs=6e-4)
+    assert float(rows["rms acceleration (m/s^2)"][1]) == pytest.approx(direct.rms_acceleration, abs=6e-5)
+    spectral = comfort_at(model, params, v, "erri-low").points["floor over bogie 2"]
+    assert float(rows["Sperling Wz (lateral)"][2]) == pytest.approx(spectral.wz, abs=6e-4)
+    # a 60 s record and the spectrum agree as a sampling error allows (README: 2.57 against 2.59)
+    assert direct.wz == pytest.approx(spectral.wz, rel=0.05)
