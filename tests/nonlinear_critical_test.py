@@ -55,8 +55,12 @@ def test_supercritical_cycle_amplitude_by_harmonic_balance(wheelset):
     x0 = np.zeros(4)
     x0[0] = A
     point, _ = limit_cycle(veh, v, x0, window=1.0, max_windows=6, tol=0.003, method="LSODA")
-    assert point.branch == "limit cycle"
+    assert point.branch == "limit cycle" and point.settled
     assert point.amplitude == pytest.approx(A, rel=0.03)
+    # windows too short and too few to settle: still counted as a cycle, but marked as not settled
+    rough, _ = limit_cycle(veh, v, x0, window=1.0, max_windows=2, tol=1e-9, method="LSODA")
+    assert rough.branch == "limit cycle" and not rough.settled
+    assert rough.to_dict()["settled"] is False
 
 
 def test_no_limit_cycle_below_linear_critical_speed_with_linear_contact(wheelset):

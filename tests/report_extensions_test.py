@@ -48,9 +48,10 @@ def fake(monkeypatch):
 
     def continuation(veh, **settings):
         calls["continuation"].append((veh.name, settings))
+        settled = veh.name == "conical"  # the S1002 fold point ran out of windows
         cycles = tuple(
-            CyclePoint(v, a, 0.3, True, "limit cycle", (a, 0.0045, 1e-4, 1e-4))
-            for v, a in ((FOLD[veh.name], 0.00123), (30.0, 0.0031))
+            CyclePoint(v, a, 0.3, True, "limit cycle", (a, 0.0045, 1e-4, 1e-4), ok)
+            for v, a, ok in ((FOLD[veh.name], 0.00123, settled), (30.0, 0.0031, True))
         )
         centred = (CyclePoint(20.0, 0.0, None, True, "centred"), CyclePoint(40.0, 0.0, None, False, "centred"))
         return NonlinearCriticalSpeed("continuation", HOPF[veh.name], FOLD[veh.name], cycles + centred, {}, settings)
@@ -97,8 +98,13 @@ def test_the_tables_show_the_computed_numbers(coach, fake):
         assert row[3].startswith(f"{RAMP[contact]:.2f} m/s")
         assert row[4] == f"{(RAMP[contact] / FOLD[contact] - 1) * 100:+.1f} %"
         assert row[5] == f"{FOLD[contact] / HOPF[contact]:.3f} (continuation)"
+    assert summary["conical"][2].endswith("at the fold")
+    assert summary["S1002/60E1"][2].endswith(
+        "not settled within the windows (a slow decay or a small cycle); lowest settled cycle: 3.10 mm at 30.00 m/s"
+    )
     cycles = _rows(sections, "stable limit cycles")
-    assert ("S1002/60E1", f"{FOLD['S1002/60E1']:.2f}", "1.23, 4.50, 0.10, 0.10", "0.300") in cycles
+    assert ("S1002/60E1", f"{FOLD['S1002/60E1']:.2f}", "1.23, 4.50, 0.10, 0.10", "0.300", "no") in cycles
+    assert ("conical", "30.00", "3.10, 4.50, 0.10, 0.10", "0.300", "yes") in cycles
     # the EN 14363 runs are at 0.9 and 1.1 x the fold, from 6 mm of the leading wheelset
     speeds = {(name, round(v, 6)) for name, v, _ in fake["simulate"]}
     assert speeds == {(c, round(f * FOLD[c], 6)) for c in FOLD for f in (0.9, 1.1)}

@@ -40,7 +40,9 @@ class CyclePoint:
 
     ``amplitude`` is half the peak-to-peak lateral displacement of the leading wheelset relative to
     the track (m), ``amplitudes`` that of every wheelset, ``period`` the cycle's period (s, None for
-    the centred running).
+    the centred running). ``settled`` is False when the integration windows ran out before the
+    amplitude settled or died out (a slow decay, or a wandering cycle): such a point counts as a
+    cycle but is not a converged one.
     """
 
     speed: float
@@ -49,6 +51,7 @@ class CyclePoint:
     stable: bool
     branch: str  # "limit cycle" | "centred"
     amplitudes: tuple[float, ...] = ()
+    settled: bool = True
 
     def to_dict(self) -> dict:
         """The fields, JSON-ready."""

@@ -71,8 +71,8 @@ def limit_cycle(
     extrapolated by Aitken's delta-squared, a = a3 - (a3 - a2)^2 / (a3 - 2 a2 + a1): a steady decay
     (a3 < a2 < a1) towards zero extrapolates to (near) zero, a convergence towards a cycle to its
     amplitude. A motion whose amplitude still wanders after ``max_windows`` without falling steadily
-    counts as a cycle (flange contact makes irregular ones). Returns the :class:`CyclePoint` and the
-    final state.
+    counts as a cycle (flange contact makes irregular ones), marked ``settled=False``. Returns the
+    :class:`CyclePoint` and the final state.
 
     Parameters
     ----------
@@ -98,7 +98,8 @@ def limit_cycle(
     Returns
     -------
     point : CyclePoint
-        The speed (m/s), the leading wheelset's amplitude (m), the period (s, limit cycles only) and the kind.
+        The speed (m/s), the leading wheelset's amplitude (m), the period (s, limit cycles only), the kind
+        and whether it settled within ``max_windows``.
     state : numpy.ndarray
         The final state.
     """
@@ -106,9 +107,9 @@ def limit_cycle(
     history: list[float] = []
     amps, period = np.zeros(1), None
 
-    def point(kind):
+    def point(kind, settled=True):
         per = period if kind == "limit cycle" else None
-        return CyclePoint(speed, float(amps[0]), per, True, kind, tuple(map(float, amps))), x
+        return CyclePoint(speed, float(amps[0]), per, True, kind, tuple(map(float, amps)), settled), x
 
     for _ in range(max_windows):
         r = integrate(vehicle, speed, FlatTrack(), window, dt, x0=x, **options)
@@ -122,4 +123,4 @@ def limit_cycle(
         if _decays(history):
             return point("centred")
     # still changing without a trend to zero: an irregular (e.g. flange-contact) cycle
-    return point("limit cycle" if period is not None else "centred")
+    return point("limit cycle" if period is not None else "centred", settled=False)

@@ -17,8 +17,13 @@ def _fold_cell(h: ContactHunting) -> str:
     fold = h.continuation.nonlinear_critical_speed
     if not fold:
         return h.continuation.settings.get("note", "none in the range")
-    at = min((b for b in h.continuation.branches if b.branch == "limit cycle"), key=lambda b: b.speed)
-    return f"{_speed(fold)}, cycle {at.amplitude * 1e3:.2f} mm at the fold"
+    cycles = sorted((b for b in h.continuation.branches if b.branch == "limit cycle"), key=lambda b: b.speed)
+    text = f"{_speed(fold)}, cycle {cycles[0].amplitude * 1e3:.2f} mm at the fold"
+    if cycles[0].settled:
+        return text
+    settled = [b for b in cycles if b.settled]
+    lowest = f"{settled[0].amplitude * 1e3:.2f} mm at {settled[0].speed:.2f} m/s" if settled else "none"
+    return f"{text}, not settled within the windows (a slow decay or a small cycle); lowest settled cycle: {lowest}"
 
 
 def _summary_rows(results) -> list[tuple]:
@@ -43,7 +48,8 @@ def _branch_rows(results) -> list[tuple]:
         for b in h.continuation.branches:
             if b.branch == "limit cycle":
                 amps = ", ".join(f"{a * 1e3:.2f}" for a in b.amplitudes)
-                rows.append((h.contact, f"{b.speed:.2f}", amps, "-" if b.period is None else f"{b.period:.3f}"))
+                period = "-" if b.period is None else f"{b.period:.3f}"
+                rows.append((h.contact, f"{b.speed:.2f}", amps, period, "yes" if b.settled else "no"))
     return rows
 
 
@@ -120,9 +126,11 @@ def hunting_sections(results) -> list[dict]:
             {
                 "title": "Nonlinear hunting: the stable limit cycles of the bifurcation diagram",
                 "intro": "Half the peak-to-peak lateral displacement of each wheelset relative to the track, and the "
-                "leading wheelset's period. The unstable cycle between the fold and the Hopf point is not traced "
-                "(simulation finds only stable solutions).",
-                "header": ["contact", "speed (m/s)", "amplitudes, wheelsets 1-4 (mm)", "period (s)"],
+                "leading wheelset's period. Settled: two consecutive windows agreed within the tolerance; 'no' "
+                "means the windows ran out first (a slow decay or a wandering cycle, counted as a cycle). The "
+                "unstable cycle between the fold and the Hopf point is not traced (simulation finds only stable "
+                "solutions).",
+                "header": ["contact", "speed (m/s)", "amplitudes, wheelsets 1-4 (mm)", "period (s)", "settled"],
                 "rows": branch_rows,
             }
         )
