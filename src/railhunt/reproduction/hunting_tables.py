@@ -80,7 +80,7 @@ def hunting_sections(results) -> list[dict]:
     Parameters
     ----------
     results : sequence of ContactHunting
-        From :func:`gather_hunting`.
+        From :func:`railhunt.reproduction.hunting.gather_hunting`.
 
     Returns
     -------
@@ -168,14 +168,15 @@ def draw_hunting(results, figs) -> dict[str, str]:
     Parameters
     ----------
     results : sequence of ContactHunting
-        From :func:`gather_hunting`.
+        The computed hunting (:func:`railhunt.reproduction.hunting.gather_hunting`); a contact without
+        a continuation gets only its ramp.
     figs : pathlib.Path
-        The figures' folder.
+        Folder of the report's figures (PNG and SVG).
 
     Returns
     -------
     dict
-        Figure stem -> caption.
+        The stem of each figure drawn -> its caption.
     """
     from railhunt.io.nonlinear import plot_bifurcation, plot_ramp
 
