@@ -164,7 +164,7 @@ def comfort_vs_speed(
     Parameters
     ----------
     model : Model
-        The vehicle model.
+        The vehicle model, with car-body floor points (as for :func:`comfort_at`).
     params : Parameters
         Its parameter values.
     speeds : array_like
@@ -201,10 +201,8 @@ def comfort_output(model, params, name: str, speed: float, track: str | TrackSpe
 
     Parameters
     ----------
-    model : Model
-        The vehicle model.
-    params : Parameters
-        Its parameter values.
+    model, params
+        The vehicle model and its parameter values, as for :func:`comfort_at`.
     name : str
         One of ``COMFORT_OUTPUTS`` (``wz``, ``cc_y``, ``cc_y_p95``, ...).
     speed : float

@@ -25,7 +25,8 @@ import numpy as np
 
 from railhunt.errors import RailhuntError
 from railhunt.model.system import check_speed
-from railhunt.response.frf import Outputs, frequency_response, output_set
+from railhunt.response.frf import frequency_response
+from railhunt.response.outputs import Outputs, output_set
 from railhunt.response.quadrature import GAUSS_8, GAUSS_10, GAUSS_20, panel_rule
 from railhunt.response.track_spectra import SPECTRA, TrackSpectrum, periodic_profile, read_psd, track_spectrum
 
@@ -129,7 +130,7 @@ def response_spectrum(
     params : Parameters
         Its parameter values.
     speed : float
-        Running speed, m/s.
+        Running speed, m/s; the band of wavelengths is a band of frequencies at it.
     track : str or TrackSpectrum, optional
         Track alignment spectrum.
     outputs : Outputs or list of str, optional
