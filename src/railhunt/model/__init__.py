@@ -3,7 +3,8 @@
 Nothing here imports SymPy or the derivation engine; a generated module needs only NumPy.
 """
 
-from railhunt.model.load import Model, ParameterInfo, available_models, load_model
+from railhunt.model.load import available_models, load_model
+from railhunt.model.model import Model, ParameterInfo
 from railhunt.model.parameters import Parameters
 from railhunt.model.system import LinearSystem, check_speed
 

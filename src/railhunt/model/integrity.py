@@ -60,7 +60,7 @@ def stamp(text: str) -> str:
     Parameters
     ----------
     text : str
-        Source of a generated module.
+        Source of a generated module, stamped before or not.
 
     Returns
     -------
@@ -78,7 +78,7 @@ def edited_reason(text: str) -> str | None:
     Parameters
     ----------
     text : str
-        Source of a generated module.
+        Source of a generated module as read from its file.
 
     Returns
     -------

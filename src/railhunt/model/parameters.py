@@ -13,7 +13,7 @@ from railhunt import display
 from railhunt.errors import ParameterError, suggest
 from railhunt.model.units import parse_quantity
 
-__all__ = ["Parameters", "resolve", "parse_assignment", "read_toml", "check_preset_argument"]
+__all__ = ["Parameters", "resolve", "parse_assignment", "read_toml", "check_preset_argument", "unknown_parameter"]
 
 
 class Parameters(Mapping[str, float]):
@@ -31,9 +31,7 @@ class Parameters(Mapping[str, float]):
         try:
             return self._values[name]
         except KeyError:
-            raise ParameterError(
-                f"unknown parameter {name!r} of model {self._model.name!r}{suggest(name, self._values)}"
-            ) from None
+            raise unknown_parameter(name, self._model.name, self._values) from None
 
     def __iter__(self) -> Iterator[str]:
         return iter(self._values)
@@ -70,6 +68,26 @@ class Parameters(Mapping[str, float]):
     def replace(self, **overrides: float | str) -> Parameters:
         """:meth:`updated` with keyword arguments: ``p.replace(kox=300e3)``."""
         return self.updated(overrides, "replace")
+
+
+def unknown_parameter(name: str, model: str, known) -> ParameterError:
+    """The error for a parameter name the model does not have, with the nearest known name.
+
+    Parameters
+    ----------
+    name : str
+        The name asked for.
+    model : str
+        The model's name.
+    known : iterable of str
+        The model's parameter names.
+
+    Returns
+    -------
+    ParameterError
+        ``unknown parameter 'kxo' of model 'coach17'; did you mean 'kox'?``, to be raised.
+    """
+    return ParameterError(f"unknown parameter {name!r} of model {model!r}{suggest(name, known)}")
 
 
 def check_preset_argument(preset, what: str) -> None:
