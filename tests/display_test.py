@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import html
 import re
 from types import SimpleNamespace
 
@@ -37,7 +38,7 @@ def test_model_shows_every_coordinate_and_parameter_with_unit_and_source(coach):
     assert "<th>lateral (m)</th>" in page and "<th>yaw (rad)</th>" in page
     bodies = list(dict.fromkeys(model.bodies))
     for name, info in model.parameter_table.items():
-        assert name in cells and info.unit in cells and display.html.escape(info.source) in cells
+        assert name in cells and info.unit in cells and html.escape(info.source) in cells
     assert len(cells) == 4 * len(bodies) + 5 * len(model.parameter_table)  # body, lateral, yaw, roll
 
 

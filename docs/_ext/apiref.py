@@ -10,6 +10,7 @@ its API pages) in a user-guide page, or a plain note when the package is not in 
 
 from __future__ import annotations
 
+import ast
 import importlib
 import pkgutil
 import re
@@ -26,11 +27,22 @@ from sphinx.util.docutils import SphinxDirective
 import railhunt
 
 #: Packages in the order of the layers (ARCHITECTURE.md); packages not listed follow alphabetically.
-ORDER = ("model", "contact", "stability", "response", "comfort", "nonlinear", "studies", "io", "reproduction")
+ORDER = (
+    "display",
+    "model",
+    "contact",
+    "stability",
+    "response",
+    "comfort",
+    "nonlinear",
+    "studies",
+    "io",
+    "reproduction",
+)
 #: Not part of the Python API: the generated modules (documented by the models) and the subcommands.
 SKIP = ("commands", "generated")
 #: Top-level modules documented on the ``railhunt`` page, after ``railhunt.__all__``.
-TOP_MODULES = ("errors", "progress", "display", "cli")
+TOP_MODULES = ("errors", "progress", "cli")  # display is a package: its own page
 
 
 @dataclass
@@ -64,11 +76,43 @@ def _data_home(module, name: str, obj) -> str | None:
     return None
 
 
-def _section(modname: str, seen: dict) -> Section:
+def _defines(module, name: str) -> bool:
+    """Whether ``module`` defines ``name`` (a class or function of its own, or data it assigns), not imports it."""
+    obj = getattr(module, name)
+    if isinstance(obj, type | types.FunctionType):
+        return obj.__module__ == module.__name__
+    try:
+        tree = ast.parse(Path(module.__file__).read_text(encoding="utf-8"))
+    except (OSError, TypeError, SyntaxError):
+        return False
+    for node in tree.body:
+        targets = (
+            node.targets if isinstance(node, ast.Assign) else [node.target] if isinstance(node, ast.AnnAssign) else []
+        )
+        if any(isinstance(t, ast.Name) and t.id == name for t in targets):
+            return True
+    return False
+
+
+def _homes(package) -> dict[int, str]:
+    """id of each object a module of ``package`` defines and lists in ``__all__`` -> that module's name."""
+    homes = {}
+    for sub in _public_modules(package):
+        module = importlib.import_module(f"{package.__name__}.{sub}")
+        for name in getattr(module, "__all__", ()):
+            if _defines(module, name):
+                homes[id(getattr(module, name))] = module.__name__
+    return homes
+
+
+def _section(modname: str, seen: dict, homes: dict | None = None) -> Section:
     module = importlib.import_module(modname)
     section = Section(modname)
     for name in getattr(module, "__all__", ()):
         obj = getattr(module, name)
+        if homes and homes.get(id(obj), modname) != modname:  # a re-export of a sibling module's name
+            section.elsewhere.append(f"{homes[id(obj)]}.{name}")
+            continue
         if isinstance(obj, types.GenericAlias):  # autodoc cannot document a type alias as a class
             section.aliases[name] = str(obj)
             continue
@@ -107,8 +151,9 @@ def pages() -> list[Page]:
         full = f"railhunt.{pkg}"
         package = importlib.import_module(full)
         page = Page(full, [_section(full, seen)])
+        homes = _homes(package)
         for mod in _public_modules(package):
-            section = _section(f"{full}.{mod}", seen)
+            section = _section(f"{full}.{mod}", seen, homes)
             section.elsewhere = []  # the package's own section already says what is re-exported
             if section.names or section.aliases:
                 page.sections.append(section)
