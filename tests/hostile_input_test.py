@@ -216,12 +216,14 @@ def test_derive_never_overwrites_a_file_without_the_generated_header(capsys, tmp
 
 
 def test_an_unexpected_exception_is_one_line_with_status_1(capsys, monkeypatch):
-    from railhunt.commands import stability
+    import importlib
+
+    modes = importlib.import_module("railhunt.stability.modes")  # the module (the package exports the function)
 
     def boom(system, v):
         raise ZeroDivisionError("division by zero")
 
-    monkeypatch.setattr(stability, "modes", boom)
+    monkeypatch.setattr(modes, "modes", boom)  # the modes command imports it when it runs
     code, _, err = run(capsys, ["modes", "--speed", "20"])
     assert code == 1
     assert err.startswith("railhunt: internal error: ZeroDivisionError: division by zero")

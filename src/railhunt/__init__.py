@@ -1,5 +1,9 @@
 """railhunt: lateral (hunting) dynamics of railway vehicles from symbolically derived equations.
 
+The public names below are imported on first use (a module ``__getattr__``, PEP 562), so that
+``import railhunt`` and ``railhunt --help`` do not load NumPy and the analysis modules before they are needed.
+The subpackages (``railhunt.model``, ``railhunt.stability``, ...) are reachable as attributes the same way.
+
 Examples
 --------
 >>> import railhunt
@@ -9,10 +13,10 @@ Examples
 'critical'
 """
 
+import importlib
+import importlib.util
+
 from railhunt.errors import ModelNotFoundError, ParameterError, RailhuntError, UnitError
-from railhunt.model import LinearSystem, Model, Parameters, available_models, load_model
-from railhunt.stability.critical import CriticalSpeed, critical_speed
-from railhunt.stability.modes import Mode, eigen, modes, spectral_abscissa
 
 __all__ = [
     "CriticalSpeed",
@@ -33,3 +37,34 @@ __all__ = [
 ]
 
 __version__ = "0.1.0"
+
+#: Where each lazily imported public name lives.
+_HOMES = {
+    "LinearSystem": "railhunt.model",
+    "Model": "railhunt.model",
+    "Parameters": "railhunt.model",
+    "available_models": "railhunt.model",
+    "load_model": "railhunt.model",
+    "CriticalSpeed": "railhunt.stability.critical",
+    "critical_speed": "railhunt.stability.critical",
+    "Mode": "railhunt.stability.modes",
+    "eigen": "railhunt.stability.modes",
+    "modes": "railhunt.stability.modes",
+    "spectral_abscissa": "railhunt.stability.modes",
+}
+
+
+def __getattr__(name: str):
+    home = _HOMES.get(name)
+    if home is not None:
+        value = getattr(importlib.import_module(home), name)
+    elif not name.startswith("_") and importlib.util.find_spec(f"railhunt.{name}") is not None:
+        value = importlib.import_module(f"railhunt.{name}")  # a subpackage or module, e.g. railhunt.stability
+    else:
+        raise AttributeError(f"module 'railhunt' has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list:
+    return sorted(set(globals()) | set(__all__))

@@ -16,8 +16,6 @@ import sys
 import warnings
 from collections.abc import Sequence
 
-import numpy as np
-
 import railhunt.commands
 from railhunt.errors import RailhuntError
 
@@ -130,8 +128,6 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _main(argv: Sequence[str] | None) -> int:
-    from railhunt.io.output import overwrite_allowed
-
     previous = None
     try:
         previous = signal.signal(signal.SIGTERM, _on_sigterm)
@@ -140,6 +136,10 @@ def _main(argv: Sequence[str] | None) -> int:
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
+        import numpy as np  # after parsing: ``--help`` and usage errors import no NumPy
+
+        from railhunt.io.output import overwrite_allowed
+
         np.seterr(all="ignore")
         with overwrite_allowed(bool(getattr(args, "force", False))):
             return args.func(args)

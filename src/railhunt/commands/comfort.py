@@ -5,12 +5,13 @@ from __future__ import annotations
 import json
 import math
 import sys
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from railhunt.commands.common import add_model_options, model_and_parameters, quantity, speed
 from railhunt.errors import RailhuntError
-from railhunt.model.units import parse_quantity
+
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = ["register", "speed_range"]
 
@@ -28,6 +29,10 @@ def speed_range(text: str) -> np.ndarray:
     numpy.ndarray
         The speeds, m/s (at most 10000).
     """
+    import numpy as np
+
+    from railhunt.model.units import parse_quantity
+
     parts = text.split(":")
     if len(parts) != 3:
         raise RailhuntError(f"--speeds {text!r}: expected START:STOP:STEP")
@@ -47,6 +52,8 @@ def _dumps(data) -> str:
 
 
 def _cmd_frf(args) -> int:
+    import numpy as np
+
     from railhunt.response.frf import frequency_grid, frequency_response, output_set, refined_peaks
 
     model, params = model_and_parameters(args)

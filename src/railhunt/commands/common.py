@@ -1,20 +1,27 @@
-"""Shared pieces of the command line: option groups, unit-aware argument types, model loading."""
+"""Shared pieces of the command line: option groups, unit-aware argument types, model loading.
+
+Registering the options imports nothing heavy (not even NumPy): ``railhunt --help`` stays fast. The analysis
+modules, the model loader and the unit parser are imported inside the functions that run a command.
+"""
 
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 import re
 import sys
+from typing import TYPE_CHECKING
 
 from railhunt.errors import RailhuntError
-from railhunt.model.load import Model, load_model
-from railhunt.model.parameters import Parameters, parse_assignment
-from railhunt.model.units import parse_quantity
+
+if TYPE_CHECKING:
+    from railhunt.model.load import Model
+    from railhunt.model.parameters import Parameters
 
 __all__ = [
+    "CRITICAL_SPEED_METHODS",
+    "MAP_LIMIT",
     "quantity",
     "speed",
     "add_model_options",
@@ -29,6 +36,13 @@ __all__ = [
     "seed",
     "count",
 ]
+
+
+#: The names of :data:`railhunt.stability.critical.METHODS` and the value of
+#: :data:`railhunt.studies.study.MAP_LIMIT`, written here so that registering the options imports neither
+#: (tests/cli_startup_test.py checks that they agree).
+CRITICAL_SPEED_METHODS = ("adaptive", "exact", "sweep", "crossings")
+MAP_LIMIT = 2500
 
 
 def quantity(unit: str, name: str):
@@ -60,6 +74,8 @@ def quantity(unit: str, name: str):
         float
             The value in SI.
         """
+        from railhunt.model.units import parse_quantity
+
         try:
             return parse_quantity(text, unit, name)
         except RailhuntError as exc:
@@ -188,6 +204,7 @@ def load(ref: str, allow_edited: bool = False) -> Model:
         The loaded model.
     """
     from railhunt.io.output import add_note
+    from railhunt.model.load import load_model
 
     model = load_model(ref, allow_edited=allow_edited)
     reason = model.stale_reason()
@@ -211,6 +228,8 @@ def print_json(data, *, indent: int | None = None, default=None) -> None:
     default : callable, optional
         As for :func:`json.dumps`: converts what JSON cannot hold.
     """
+    import json
+
     from railhunt.io.output import current_notes
 
     notes = current_notes()
@@ -236,6 +255,8 @@ def model_and_parameters(args) -> tuple[Model, Parameters]:
     params : Parameters
         Its parameters (SI): preset, then file, then ``--set`` overrides, then the payload.
     """
+    from railhunt.model.parameters import parse_assignment
+
     model = load(args.model, getattr(args, "allow_edited", False))
     overrides = dict(parse_assignment(a) for a in args.overrides)
     params = model.parameters(preset=args.preset, file=args.params, overrides=overrides)

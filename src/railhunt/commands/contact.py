@@ -5,12 +5,13 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from railhunt.commands.common import quantity
 from railhunt.errors import RailhuntError
-from railhunt.model.units import parse_quantity
+
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = ["register", "parse_range", "add_contact_options", "apply_contact"]
 
@@ -39,6 +40,10 @@ def parse_range(text: str, unit: str = "m", name: str = "range") -> np.ndarray:
     >>> parse_range("1mm:3mm:0.5mm").round(6).tolist()
     [0.001, 0.0015, 0.002, 0.0025, 0.003]
     """
+    import numpy as np
+
+    from railhunt.model.units import parse_quantity
+
     parts = str(text).split(":")
     if len(parts) == 1:
         return np.array([parse_quantity(parts[0], unit, name)])
@@ -92,6 +97,8 @@ def _table(args, wheel: str, rail: str, radius: float):
 
 
 def _cmd_contact(args) -> int:
+    import numpy as np
+
     from railhunt.contact.geometry import FIELDS
     from railhunt.contact.track import make_track
 
@@ -214,10 +221,10 @@ def apply_contact(args, model, params):
     overrides : dict
         The values that were set (empty without ``--contact``).
     """
-    from railhunt.contact.linear import model_overrides
-
     if not getattr(args, "contact", None):
         return params, {}
+    from railhunt.contact.linear import model_overrides  # SciPy: only when a pair is given
+
     if args.contact.count("/") != 1:
         raise RailhuntError(f"--contact: write WHEEL/RAIL, e.g. S1002/60E1, not {args.contact!r}")
     wheel, rail = args.contact.split("/")

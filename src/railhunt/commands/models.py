@@ -15,7 +15,6 @@ from railhunt.commands.common import (
     print_json,
 )
 from railhunt.errors import RailhuntError
-from railhunt.model.load import load_model
 
 __all__ = ["register"]
 
@@ -60,6 +59,7 @@ def _eom_of(ref: str):
     from derivation import models
     from derivation.lagrange import derive
     from derivation.spec import ModelError
+    from railhunt.model.load import load_model
 
     try:
         if ref in models.MODELS:

@@ -5,12 +5,8 @@ from __future__ import annotations
 import json
 import sys
 
-import numpy as np
-
 from railhunt.commands.common import add_model_options, finite, model_and_parameters, quantity, speed
 from railhunt.errors import RailhuntError, suggest
-from railhunt.model.parameters import parse_assignment
-from railhunt.model.units import parse_quantity
 
 __all__ = ["register"]
 
@@ -60,6 +56,9 @@ def _vehicle(args, model, params):
 
 
 def _disturbance(args, model) -> dict:
+    from railhunt.model.parameters import parse_assignment
+    from railhunt.model.units import parse_quantity
+
     out = {}
     for text in args.disturb:
         name, value = parse_assignment(text)
@@ -71,6 +70,8 @@ def _disturbance(args, model) -> dict:
 
 
 def _cmd_simulate(args) -> int:
+    import numpy as np
+
     from railhunt.io.writers import write_response
     from railhunt.nonlinear.simulate import simulate
     from railhunt.response.track import FlatTrack, make_track

@@ -5,8 +5,6 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from railhunt.commands.common import (
     add_model_options,
     add_output_options,
@@ -18,15 +16,16 @@ from railhunt.commands.common import (
     speed,
 )
 from railhunt.errors import RailhuntError
-from railhunt.io.writers import write_response
-from railhunt.model.parameters import parse_assignment
-from railhunt.model.units import parse_quantity
-from railhunt.stability.critical import critical_speed
 
 __all__ = ["register"]
 
 
 def _cmd_simulate(args) -> int:
+    import numpy as np
+
+    from railhunt.io.writers import write_response
+    from railhunt.model.parameters import parse_assignment
+    from railhunt.model.units import parse_quantity
     from railhunt.response.timeresp import simulate
     from railhunt.response.track import make_track
 
@@ -97,6 +96,7 @@ def _near_critical(model, params, track, args, options) -> list:
     from railhunt.io.output import output_folder
     from railhunt.io.plots import plot_axle_speeds
     from railhunt.response.timeresp import simulate
+    from railhunt.stability.critical import critical_speed
 
     result = critical_speed(model.system(params))
     if result.speed is None:

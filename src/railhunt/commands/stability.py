@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 from railhunt.commands.common import (
+    CRITICAL_SPEED_METHODS,
     add_model_options,
     add_output_options,
     count,
@@ -15,14 +16,14 @@ from railhunt.commands.common import (
     speed,
 )
 from railhunt.commands.contact import add_contact_options, apply_contact
-from railhunt.reproduction import paper
-from railhunt.stability.critical import METHODS, critical_speed
-from railhunt.stability.modes import modes
 
 __all__ = ["register"]
 
 
 def _cmd_critical_speed(args) -> int:
+    from railhunt.reproduction import paper
+    from railhunt.stability.critical import critical_speed
+
     model, params = model_and_parameters(args)
     params, _ = apply_contact(args, model, params)  # --contact WHEEL/RAIL: gamma etc. from the profiles
     system = model.system(params)
@@ -102,6 +103,8 @@ def _cmd_critical_speed(args) -> int:
 
 
 def _cmd_modes(args) -> int:
+    from railhunt.stability.modes import modes
+
     model, params = model_and_parameters(args)
     system = model.system(params)
     ms = modes(system, args.speed)
@@ -183,7 +186,7 @@ def register(sub) -> None:
     p.add_argument("--vmax", type=speed, default=150.0, help="highest speed, m/s or with unit (default 150)")
     p.add_argument(
         "--method",
-        choices=METHODS,
+        choices=CRITICAL_SPEED_METHODS,
         default="adaptive",
         help="adaptive: eigenvalue-following march, confirmed exactly at near-tangencies (default); "
         "exact (alias crossings): every crossing at once; sweep: the paper's sweep and refinement",

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
 from railhunt.commands.common import (
+    CRITICAL_SPEED_METHODS,
+    MAP_LIMIT,
     add_model_options,
     add_output_options,
     add_run_options,
@@ -17,14 +17,13 @@ from railhunt.commands.common import (
     speed,
 )
 from railhunt.errors import RailhuntError
-from railhunt.io.writers import write_map, write_study
-from railhunt.model.units import parse_quantity
-from railhunt.studies.study import MAP_LIMIT
 
 __all__ = ["register"]
 
 
 def _values(model, name: str, args) -> list:
+    from railhunt.model.units import parse_quantity
+
     if args.values:
         return list(args.values)
     if args.range:
@@ -41,6 +40,7 @@ def _values(model, name: str, args) -> list:
 
 
 def _cmd_study(args) -> int:
+    from railhunt.io.writers import write_study
     from railhunt.reproduction.claims import paper_studies
     from railhunt.studies.study import study
 
@@ -124,6 +124,10 @@ def _comfort_study(model, params, args) -> int:
 
 
 def _cmd_map(args) -> int:
+    import numpy as np
+
+    from railhunt.io.writers import write_map
+    from railhunt.model.units import parse_quantity
     from railhunt.studies.study import study_map, values_from_range
 
     model, params = model_and_parameters(args)
@@ -168,6 +172,7 @@ def _cmd_map(args) -> int:
 
 
 def _cmd_calibrate(args) -> int:
+    from railhunt.model.units import parse_quantity
     from railhunt.studies.calibration import calibrate
 
     model, params = model_and_parameters(args)
@@ -190,11 +195,9 @@ def _cmd_calibrate(args) -> int:
 
 
 def _add_method_options(p) -> None:
-    from railhunt.stability.critical import METHODS
-
     p.add_argument(
         "--method",
-        choices=METHODS,
+        choices=CRITICAL_SPEED_METHODS,
         default="adaptive",
         help="critical-speed method of each design: adaptive (default), exact (alias crossings) or sweep",
     )
