@@ -9,6 +9,7 @@ S1002/60E1 continuation out.
 from __future__ import annotations
 
 import dataclasses
+import json
 import types
 
 import numpy as np
@@ -112,6 +113,9 @@ def test_the_tables_show_the_computed_numbers(coach, fake):
     verdicts = [(r[0], r[1].split(" m/s")[0], r[3], r[-1]) for r in _rows(sections, "EN 14363")]
     assert ("S1002/60E1", f"{1.1 * FOLD['S1002/60E1']:.2f}", "30.00", "UNSTABLE") in verdicts
     assert ("conical", f"{0.9 * FOLD['conical']:.2f}", "1.23", "stable") in verdicts
+    data = json.loads(json.dumps([h.to_dict() for h in results]))  # JSON-ready as it is
+    assert data[1]["nonlinear_critical_speed"] == FOLD["S1002/60E1"] and data[1]["basis"] == "continuation"
+    assert [a["factor"] for a in data[1]["assessments"]] == [0.9, 1.1]
 
 
 def test_fast_leaves_the_s1002_continuation_out(coach, fake):
