@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from railhunt.reproduction.hunting import ASSESSMENT, CONTINUATION, ContactHunting
+from railhunt.reproduction.hunting import ASSESSMENT, CONTACTS, CONTINUATION, ContactHunting
 
 __all__ = ["hunting_sections", "draw_hunting"]
 
@@ -90,12 +90,14 @@ def hunting_sections(results) -> list[dict]:
     if not results:
         return []
     c = CONTINUATION
+    contacts = "; ".join(f"{name}: {text}" for name, text in CONTACTS.items())
     intro = (
         "Computed here: coach17 (Table 1), Shen-Hedrick-Elkins creep, mu = 0.3, model creep coefficients "
-        "(chi = 190), SciPy LSODA. Hopf: the centred running's loss of stability (eigenvalues of the Jacobian "
-        f"at the centre). Continuation: from {c['vmax']:g} m/s down in {c['step']:g} m/s steps, each speed in "
-        f"{c['window']:g} s windows (at most {c['max_windows']}) until two agree within {c['tol'] * 100:g} %, the "
-        f"fold bisected {c['refine']} times (to {c['step'] / 2 ** c['refine']:.2f} m/s). Ramp: 4 s at the start "
+        f"(chi = 190), SciPy LSODA; {contacts}. Hopf: the centred running's loss of stability (eigenvalues "
+        f"of the Jacobian at the centre). Continuation: from {c['vmax']:g} m/s down in {c['step']:g} m/s "
+        f"steps, each speed in {c['window']:g} s windows (at most {c['max_windows']}) until two agree within "
+        f"{c['tol'] * 100:g} %, the fold bisected {c['refine']} times (to {c['step'] / 2 ** c['refine']:.2f} m/s). "
+        "Ramp: 4 s at the start "
         "speed from 6 mm of the leading wheelset, then the deceleration; a ramp this fast lags the fold (the "
         "oscillation dies out after it). The two methods ask different questions: the ramp reports where the "
         "leading wheelset's peaks fall below half their amplitude at the start (the collapse of the large cycle), "
