@@ -55,6 +55,7 @@ CONTINUATION = {
     "window": 1.5,
     "max_windows": 5,
     "tol": 0.03,
+    "floor": 2e-4,
     "method": "LSODA",
 }
 #: Deceleration ramps (m/s, m/s^2), from 4 s at the start speed after 6 mm of the leading wheelset.

@@ -101,8 +101,8 @@ def hunting_sections(results) -> list[dict]:
         "speed from 6 mm of the leading wheelset, then the deceleration; a ramp this fast lags the fold (the "
         "oscillation dies out after it). The two methods ask different questions: the ramp reports where the "
         "leading wheelset's peaks fall below half their amplitude at the start (the collapse of the large cycle), "
-        "the continuation the lowest speed at which a motion above 0.2 mm neither settles to zero nor decays "
-        "steadily within its windows, so a small-amplitude cycle (or a slow decay) below the large cycle's "
+        f"the continuation the lowest speed at which a motion above {c['floor'] * 1e3:g} mm neither settles to zero "
+        "nor decays steadily within its windows, so a small-amplitude cycle (or a slow decay) below the large cycle's "
         "collapse puts the fold lower than the ramp. Coarse but honest settings: the README's section "
         "'Nonlinear hunting' gives finer ones."
     )
