@@ -175,3 +175,32 @@ def test_the_report_shows_the_computed_nonlinear_hunting(coach, fake, tmp_path):
     for stem in ("bifurcation_conical", "bifurcation_s1002", "ramp_conical", "ramp_s1002", "creep_laws"):
         assert (report.folder / "figures" / f"{stem}.png").stat().st_size > 5000
     assert next(c for c in report.claims if c.id == "sec7-nonlinear").verdict == "agrees"
+
+
+@pytest.mark.slow
+@pytest.mark.long
+def test_the_real_computation_at_small_settings(coach, monkeypatch):
+    """No fakes: the calls the report makes reach the nonlinear API as it is (tiny settings, about a minute)."""
+    from railhunt.contact.geometry import contact_table
+    from railhunt.reproduction.extensions import CONTACT
+
+    m, p = coach
+    small = {**hunting.CONTINUATION, "vmin": 20.0, "vmax": 25.0, "step": 2.5, "refine": 1, "window": 1.0}
+    monkeypatch.setattr(hunting, "CONTINUATION", {**small, "max_windows": 3})
+    monkeypatch.setattr(hunting, "RAMPS", {c: {"vstart": 25.0, "vend": 22.0, "rate": 1.0} for c in hunting.CONTACTS})
+    monkeypatch.setattr(hunting, "ASSESSMENT", {**hunting.ASSESSMENT, "duration": 6.0})
+    table = contact_table(**CONTACT, radius=float(p["r0"]))
+    conical, s1002 = hunting.gather_hunting(m, p, table, "full")
+    # the conical Hopf point is the linear model's critical speed (an independent method)
+    assert conical.hopf_speed == pytest.approx(railhunt.critical_speed(m.system(p), vmax=60).speed, rel=1e-3)
+    assert s1002.hopf_speed > conical.hopf_speed  # S1002/60E1's local slope around the centre is below 0.14
+    for h in (conical, s1002):
+        assert h.continuation is not None and h.continuation.settings["contact"]
+        v_nl = h.nonlinear_critical_speed
+        if v_nl is None:
+            assert h.assessments == ()
+            continue
+        assert [round(a.speed / v_nl, 9) for _, a in h.assessments] == [0.9, 1.1]
+        for _, a in h.assessments:  # (10 kN + P0/3) / 2 with P0 = 2 Q
+            assert a.track_shift_force_limit == pytest.approx(0.5 * (10e3 + 2 * p["Q"] / 3))
+    assert hunting_sections((conical, s1002))[0]["rows"][0][0] == "conical"
