@@ -115,16 +115,9 @@ def read_delta_r(path) -> tuple[np.ndarray, np.ndarray]:
     y, delta_r : numpy.ndarray
         The checked table (see :func:`delta_r_function`), m.
     """
-    from railhunt.contact.profiles import read_columns
+    from railhunt.contact.sampled import read_csv_columns
 
-    path = Path(path)
-    try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except OSError as exc:
-        raise RailhuntError(f"cannot read the Delta r table {str(path)!r}: {exc.strerror or exc}") from None
-    if not lines or [c.strip().lower() for c in lines[0].split(",")] != ["y", "delta_r"]:
-        raise RailhuntError(f"{path}: the first line must be the header 'y,delta_r' (metres)")
-    y, d = read_columns(path, lines, ("y", "delta_r"))
+    y, d = read_csv_columns(path, ("y", "delta_r"), "the Delta r table")
     return delta_r_function(y, d, str(path))
 
 
