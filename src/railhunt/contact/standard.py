@@ -62,7 +62,18 @@ def _circle(params, sign: float, s: np.ndarray):
 
 
 def s1002_mm(s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """F(s), F'(s), F''(s) of the S1002 wheel, s and F in mm (see the table above)."""
+    """F(s), F'(s), F''(s) of the S1002 wheel, s and F in mm (see the table above).
+
+    Parameters
+    ----------
+    s : array_like
+        Distance from the taping line, mm, positive toward the field side.
+
+    Returns
+    -------
+    F, dF, d2F : numpy.ndarray
+        Radius increase (mm), its slope and its curvature (1/mm); NaN outside [-70, 60] mm.
+    """
     s = np.asarray(s, dtype=float)
     out = [np.full(s.shape, np.nan) for _ in range(3)]
     b = S1002_BREAKS_MM
@@ -120,7 +131,18 @@ _RAIL_DEFS = {
 
 
 def rail_arcs(name: str = "60E1") -> list[dict]:
-    """Centres (y, z, mm, z up from the top of rail), radii and end abscissae of the head arcs of a rail."""
+    """Centres (y, z, mm, z up from the top of rail), radii and end abscissae of the head arcs of a rail.
+
+    Parameters
+    ----------
+    name : str, optional
+        Rail section (``"60E1"``).
+
+    Returns
+    -------
+    list of dict
+        One ``{"y0", "z0", "r", "end"}`` per arc from the crown outward, mm; each arc is tangent to the last.
+    """
     d = _RAIL_DEFS[name]
     (r1, r2, r3), (x1, x2, x3) = d["radii"], d["breaks"]
     arcs = [{"y0": 0.0, "z0": -r1, "r": r1, "end": x1}]
