@@ -21,7 +21,6 @@ Sperling's ride index
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,6 +29,7 @@ import numpy as np
 
 from railhunt.comfort.weighting import sperling_lateral, wd
 from railhunt.errors import RailhuntError
+from railhunt.model.files import csv_rows, read_text
 
 __all__ = [
     "ComfortIndices",
@@ -227,17 +227,13 @@ def read_signal(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
         If the file cannot be read, lacks the header, has a non-numeric row or is not uniformly sampled.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise RailhuntError(f"cannot read signal file {str(path)!r}: {exc.strerror}") from None
-    rows = [r for r in csv.reader(text.splitlines()) if r and any(c.strip() for c in r)]
-    if not rows or [c.strip() for c in rows[0]] != ["t", "a"]:
+    rows = csv_rows(read_text(path, "signal file", "CSV"))
+    if not rows or [c.strip() for c in rows[0][1]] != ["t", "a"]:
         raise RailhuntError(f"signal file {str(path)!r}: the first line must be the header 't,a' (s, m/s^2)")
     if len(rows) < 3:
         raise RailhuntError(f"signal file {str(path)!r}: needs at least two rows of t, a")
     data = []
-    for lineno, r in enumerate(rows[1:], start=2):
+    for lineno, r in rows[1:]:
         if len(r) != 2:
             raise RailhuntError(f"signal file {str(path)!r}, line {lineno}: expected two columns t, a, got {len(r)}")
         try:

@@ -16,6 +16,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from railhunt.errors import RailhuntError
+from railhunt.model.files import read_text
 
 __all__ = ["Profile", "read_profile", "read_columns", "read_csv_columns", "STEP"]
 
@@ -128,10 +129,7 @@ def read_csv_columns(path, names: tuple[str, str], what: str) -> tuple[np.ndarra
         If the file cannot be read, its header is not ``names`` or a row is bad (:func:`read_columns`).
     """
     path = Path(path)
-    try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except OSError as exc:
-        raise RailhuntError(f"cannot read {what} {str(path)!r}: {exc.strerror or exc}") from None
+    lines = read_text(path, what, "CSV").splitlines()
     if not lines or [c.strip().lower() for c in lines[0].split(",")] != list(names):
         raise RailhuntError(f"{path}: the first line must be the header '{','.join(names)}' (metres)")
     return read_columns(path, lines, names)

@@ -11,6 +11,7 @@ from typing import Any
 
 from railhunt import display
 from railhunt.errors import ParameterError, suggest
+from railhunt.model.files import read_text
 from railhunt.model.units import parse_quantity
 
 __all__ = ["Parameters", "resolve", "parse_assignment", "read_toml", "check_preset_argument", "unknown_parameter"]
@@ -221,14 +222,7 @@ def read_toml(path: str | Path) -> tuple[dict[str, Any], str | None]:
         The preset named in the file.
     """
     path = Path(path)
-    if path.is_dir():
-        raise ParameterError(f"parameter file {str(path)!r} is a folder, not a TOML file")
-    try:
-        text = path.read_bytes().decode("utf-8")
-    except UnicodeDecodeError:
-        raise ParameterError(f"parameter file {str(path)!r} is not a text file in UTF-8 (TOML is UTF-8)") from None
-    except OSError as exc:
-        raise ParameterError(f"cannot read parameter file {str(path)!r}: {exc.strerror or exc}") from None
+    text = read_text(path, "parameter file", "TOML", ParameterError)
     if "\x00" in text:
         raise ParameterError(f"parameter file {str(path)!r} is binary (it holds NUL bytes), not TOML")
     try:

@@ -12,7 +12,6 @@ the alignment under the body centre has the one-sided temporal PSD in f (Hz)
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -21,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from railhunt.errors import RailhuntError, suggest
+from railhunt.model.files import csv_rows, read_text
 from railhunt.response.quadrature import panel_rule
 
 __all__ = ["TrackSpectrum", "track_spectrum", "read_psd", "periodic_profile", "SPECTRA"]
@@ -115,22 +115,18 @@ def read_psd(path: str | Path, band: tuple[float, float] = (3.0, 80.0)) -> Track
         If the file cannot be read, is malformed, or does not overlap ``band``.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise RailhuntError(f"cannot read PSD file {str(path)!r}: {exc.strerror}") from None
-    rows = [r for r in csv.reader(text.splitlines()) if r and any(c.strip() for c in r)]
+    rows = csv_rows(read_text(path, "PSD file", "CSV"))
     if len(rows) < 3:
         raise RailhuntError(f"PSD file {str(path)!r}: needs a header and at least two rows of wavenumber, psd")
     try:
-        float(rows[0][0])
+        float(rows[0][1][0])
         numeric_first = True
     except ValueError:
         numeric_first = False
     if numeric_first:
         raise RailhuntError(f"PSD file {str(path)!r}: the first line must be a header (wavenumber_rad_per_m,psd)")
     data = []
-    for lineno, r in enumerate(rows[1:], start=2):
+    for lineno, r in rows[1:]:
         try:
             data.append((float(r[0]), float(r[1])))
         except (ValueError, IndexError):
