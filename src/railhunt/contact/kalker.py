@@ -124,12 +124,14 @@ def creep_coefficients(contact: HertzContact, *, E: float = STEEL["E"], nu: floa
     Parameters
     ----------
     contact : HertzContact
+        The contact ellipse, from :func:`railhunt.contact.hertz.hertz`.
     E, nu : float
         Young's modulus (Pa) and Poisson's ratio; G = E / (2 (1 + nu)).
 
     Returns
     -------
     CreepCoefficients
+        f11, f22 (N) and f23 (N m), with Kalker's c11, c22, c23 at the ellipse's a/b and nu.
 
     Examples
     --------

@@ -120,6 +120,7 @@ def contact_parameters(
     Returns
     -------
     ContactParameters
+        Equivalent conicity, gravitational stiffness c_g (N/m) and creep coefficients at ``amplitude``.
 
     Examples
     --------

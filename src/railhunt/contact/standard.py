@@ -136,7 +136,7 @@ def rail_arcs(name: str = "60E1") -> list[dict]:
     Parameters
     ----------
     name : str, optional
-        Rail section (``"60E1"``).
+        A rail section of the arc table; only ``"60E1"`` is defined.
 
     Returns
     -------
