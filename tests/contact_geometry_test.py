@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import json
 import math
 
@@ -109,3 +110,10 @@ def test_windowed_search_finds_the_full_grid_minimum():
         assert np.array_equal(fast["i"], full["i"]) and np.array_equal(fast["gap"], full["gap"])
         assert np.array_equal(fast["second"], full["second"])
         assert np.allclose(fast["cy"], full["cy"], rtol=0, atol=1e-15)
+
+
+def test_contact_table_places_the_track_as_make_track_does():
+    """contact_table repeats make_track's placement keywords (no **kwargs): same names, same defaults."""
+    table = inspect.signature(contact_table).parameters
+    for name, p in inspect.signature(make_track).parameters.items():
+        assert name in table and table[name].default == p.default and table[name].kind == p.kind, name
