@@ -2,22 +2,25 @@
 
 The march
 ---------
-At a speed v the march has every eigenvalue lambda_i of A(v) and its slope
-s_i = d lambda_i / dv = y_i^H A'(v) x_i / y_i^H x_i (x_i, y_i right and left eigenvectors, the
-left ones as the rows of X^-1, A'(v) = sum_k k v**(k-1) A_k). From v = vmin it steps to v + h,
-solves again and accepts the step only if every eigenvalue at v + h is where the linear
-prediction lambda_i + h s_i put it, within a fraction theta of that eigenvalue's distance to the
-axis:
+The march starts at v = vmin with one eigen-decomposition: every eigenvalue lambda_i of A(v)
+and its slope s_i = d lambda_i / dv = y_i^H A'(v) x_i / y_i^H x_i (x_i, y_i right and left
+eigenvectors, A'(v) = sum_k k v**(k-1) A_k). Every further step costs eigenvalues only. From an
+accepted speed a it steps to b = a + h, computes the eigenvalues at b and accepts the step only
+if every eigenvalue is where the linear prediction lambda_i(a) + h s_i put it, within a fraction
+theta of that eigenvalue's distance to the axis:
 
-    |lambda_i(v + h) - lambda_i(v) - h s_i| <= theta d_i,   d_i = max(|Re lambda_i(v)|, d_min),
+    |lambda_i(b) - lambda_i(a) - h s_i| <= theta d_i,   d_i = max(|Re lambda_i(a)|, d_min),
 
 with the predictions matched one-to-one to the computed eigenvalues. A rejected step is cut;
 an accepted one proposes the next h from the observed error (the error grows like h**2, so
-h_next = h sqrt(theta d_i / err_i), limited to a factor 2). When an eigenvalue is at Re > 0 at
-the end of a step, the first crossing is bracketed: Newton steps on the spectral abscissa
-alpha(v) = max Re lambda(v) with the slope of the eigenvalue attaining it, each kept inside the
-bracket (bisection when it would leave it) and the bracket updated by the sign of alpha, give
-the speed to ``tol``.
+h_next = h sqrt(theta d_i / err_i), limited to a factor 4) and gives the slopes at b for the next
+prediction: the derivative at b of the parabola through the last three accepted points (after
+the first step, the parabola through a with slope s_i and through b). When an eigenvalue is at
+Re > 0 at the end of a step, the first crossing is bracketed in [a, b]: the earliest root of
+the cubic Hermite interpolants (values and slopes at a and b) of the unstable eigenvalues' real
+parts, then secant steps on the spectral abscissa of those eigenvalues, each kept inside the
+bracket (bisection when it would leave it) and the bracket updated by the sign, give the speed
+to ``tol``; one eigen-decomposition there gives the mode and the exact slope.
 
 Why it does not step over a window
 ----------------------------------
@@ -26,21 +29,25 @@ and Re lambda_i(b) <= -d' < 0, yet Re lambda_i(c) >= 0 at some c in between. The
 g = Re lambda_i minus its chord between a and b reaches min(d, d') or more inside the step
 while vanishing at both ends, so |g''| = |Re lambda_i''| >= 8 min(d, d') / h**2 somewhere in
 the step. The accepted step measured the second-order term: the prediction error is
-h**2 |lambda_i''| / 2 to leading order and was at most theta d, i.e. |lambda_i''| <~ 2 theta d / h**2.
-With theta = 1/2 a window needs a curvature at least 8 times the one the step's end points
-show (8 / (2 theta)), i.e. lambda_i'' varying by nearly an order of magnitude within one step
-(theta = 1 missed 1 of 200 random coach17 designs; 1/2 and 1/4 missed none, 1/2 with 25 %
-fewer eigensolves). That is what a near-tangency looks like (an eigenvalue turning back just below the axis),
-so the march also checks it: on each accepted step it fits the cubic Hermite interpolant of
-Re lambda_i (values and slopes at both ends); when the cubic has an interior maximum above
--``tangency`` (or the step had to be cut to its minimum), the exact crossing search of
-:mod:`railhunt.stability.crossings` is run over the whole range and its answer returned (the
-result says so). The argument assumes that each eigenvalue is a smooth function of v over a
-step; where two eigenvalues meet (a defective double eigenvalue), their slopes grow without
-bound, the step is cut, and below ``h_min`` the march hands over to the exact search too.
+h**2 |lambda_i''| / 2 + h |s_i - lambda_i'(a)| to leading order and was at most theta d, i.e.
+|lambda_i''| <~ 2 theta d / h**2. The slope error of the parabola is of third order (lambda'''
+times the two previous steps); it could hide curvature only by cancelling it, which needs the
+curvature to change by a factor of order one within those steps. With theta = 1/2 a window needs
+a curvature at least 8 times the one the step's end points show (8 / (2 theta)), i.e. lambda_i''
+varying by nearly an order of magnitude within one or two steps. That is what a near-tangency
+looks like (an eigenvalue turning back just below the axis), so the march also checks it: on each
+accepted step it fits the cubic Hermite interpolant of Re lambda_i (values and slopes at both
+ends); when the cubic has an interior maximum above -``tangency`` (or the step had to be cut to
+its minimum), the exact crossing search of :mod:`railhunt.stability.crossings` is run over the
+whole range and its answer returned (the result says so). The argument assumes that each
+eigenvalue is a smooth function of v over a step; where two eigenvalues meet (a defective double
+eigenvalue), their slopes grow without bound, the step is cut, and below ``h_min`` the march
+hands over to the exact search too. Inside the final bracket, any eigenvalue found unstable at
+an iterate joins the tracked ones, so the bracket always holds the first sign change of the
+spectral abscissa that the iterates see.
 
-A test checks the march against the exact search on 2500 random coach17 designs (126 of them
-have an instability window that closes again) and on a window 0.056 m/s wide.
+A test checks the march against the exact search on 2500 random coach17 designs (several hundred
+of them have an instability window that closes again) and on a window 0.056 m/s wide.
 """
 
 from __future__ import annotations
@@ -51,13 +58,14 @@ import numpy as np
 
 from railhunt.stability.modes import UNSTABLE_RATE, mode_from_eigenvector
 from railhunt.stability.result import CriticalSpeed, Crossing
-from railhunt.stability.speedpoly import state_derivative, state_matrix, state_terms
+from railhunt.stability.speedpoly import state_derivative, state_terms
 
 __all__ = ["march", "MarchResult"]
 
 THETA = 0.5  # accepted prediction error, as a fraction of each eigenvalue's distance to the axis
 D_MIN = 1e-6  # 1/s: the smallest distance to the axis the step control uses
 GROW = 4.0  # largest growth of the step from one step to the next
+LAND = 1.25  # a step ends at most this many times the distance to the first linearly predicted crossing
 
 
 class MarchResult:
@@ -70,9 +78,19 @@ class MarchResult:
         self.solves, self.confirm, self.reason = solves, confirm, reason
 
 
-def _solve(terms, v: float):
-    """Eigenvalues, right eigenvectors and eigenvalue slopes d lambda / dv of A(v)."""
-    lam, X = np.linalg.eig(state_matrix(terms, v))
+def _assembler(terms):
+    """v -> A(v) = sum_k v**k A_k for one speed, without the broadcasting of ``state_matrix``."""
+    a0 = terms[0]
+    rest = [(k, a) for k, a in terms.items() if k]
+    if [k for k, _ in rest] == [-1]:
+        a1 = rest[0][1]
+        return lambda v: a0 + a1 * (1.0 / v)
+    return lambda v: a0 + sum(a * v**k for k, a in rest)
+
+
+def _eig_slopes(terms, matrix, v: float):
+    """Eigenvalues, right eigenvectors and exact slopes d lambda / dv = y^H A'(v) x / y^H x of A(v)."""
+    lam, X = np.linalg.eig(matrix(v))
     try:
         Xi = np.linalg.inv(X)
     except np.linalg.LinAlgError:  # a defective eigenvalue: no slopes
@@ -81,8 +99,8 @@ def _solve(terms, v: float):
     return lam, X, slope
 
 
-def _match(pred: np.ndarray, lam: np.ndarray) -> np.ndarray | None:
-    """For each prediction the index of the nearest computed eigenvalue; None when not one-to-one."""
+def _match(pred: np.ndarray, lam: np.ndarray) -> np.ndarray:
+    """For each prediction a distinct computed eigenvalue, nearest overall (an assignment when needed)."""
     dist = np.abs(lam[None, :] - pred[:, None])
     j = np.argmin(dist, axis=1)
     if np.unique(j).size == j.size:
@@ -90,37 +108,42 @@ def _match(pred: np.ndarray, lam: np.ndarray) -> np.ndarray | None:
     from scipy.optimize import linear_sum_assignment  # repeated eigenvalues (symmetric axles): assign
 
     rows, cols = linear_sum_assignment(dist)
-    j = np.empty_like(j)
-    j[rows] = cols
-    return j
-
-
-def _assign(pred: np.ndarray, lam: np.ndarray) -> np.ndarray:
-    """For each prediction a distinct computed eigenvalue, nearest overall (rectangular assignment)."""
-    dist = np.abs(lam[None, :] - pred[:, None])
-    j = np.argmin(dist, axis=1)
-    if np.unique(j).size == j.size:
-        return j
-    from scipy.optimize import linear_sum_assignment
-
-    rows, cols = linear_sum_assignment(dist)
     out = np.empty(pred.size, dtype=int)
     out[rows] = cols
     return out
 
 
-def _hermite_max(ra, rb, sa, sb, h) -> float:
-    """The largest interior value of the cubic with values ra, rb and slopes sa, sb on [0, h] (or -inf)."""
-    # p(x) = ra + sa x + c2 x^2 + c3 x^3
+def _hermite(ra, rb, sa, sb, h):
+    """Coefficients (c2, c3) of p(x) = ra + sa x + c2 x^2 + c3 x^3 with p(h) = rb, p'(h) = sb."""
     c2 = (3 * (rb - ra) / h - 2 * sa - sb) / h
     c3 = (sa + sb - 2 * (rb - ra) / h) / h**2
-    roots = np.roots([3 * c3, 2 * c2, sa]) if abs(c3) + abs(c2) > 0 else np.array([])
+    return c2, c3
+
+
+def _hermite_max(ra, rb, sa, sb, h) -> float:
+    """The largest interior value of the cubic with values ra, rb and slopes sa, sb on [0, h] (or -inf)."""
+    c2, c3 = _hermite(ra, rb, sa, sb, h)
+    # p'(x) = sa + 2 c2 x + 3 c3 x^2 = 0, in closed form
+    if abs(c3) <= 1e-14 * (abs(c2) + abs(sa) / h) / h:
+        roots = (-sa / (2 * c2),) if c2 else ()
+    else:
+        disc = c2 * c2 - 3 * c3 * sa
+        if disc < 0:
+            return -math.inf
+        q = -(c2 + math.copysign(math.sqrt(disc), c2))
+        roots = (q / (3 * c3), sa / q) if q else (0.0,)
     best = -math.inf
     for x in roots:
-        if abs(x.imag) < 1e-12 * h and 0 < x.real < h:
-            x = x.real
+        if 0 < x < h:
             best = max(best, ra + sa * x + c2 * x**2 + c3 * x**3)
     return best
+
+
+def _hermite_root(ra, rb, sa, sb, h) -> float:
+    """The first root in (0, h) of that cubic (ra < 0 < rb); the chord's root when the cubic has none."""
+    c2, c3 = _hermite(ra, rb, sa, sb, h)
+    roots = [x.real for x in np.roots([c3, c2, sa, ra]) if abs(x.imag) < 1e-9 * h and 0 < x.real < h]
+    return min(roots) if roots else -ra * h / (rb - ra)
 
 
 def march(system, vmin: float, vmax: float, tol: float = 1e-6, tangency: float = 1e-3, h0: float | None = None):
@@ -133,7 +156,7 @@ def march(system, vmin: float, vmax: float, tol: float = 1e-6, tangency: float =
     vmin, vmax : float
         Speed range, m/s (checked by the caller).
     tol : float
-        Width of the final bracket, m/s.
+        Accuracy of the crossing speed, m/s.
     tangency : float
         1/s: an eigenvalue whose real part turns back within this of the axis is confirmed exactly.
     h0 : float, optional
@@ -144,82 +167,107 @@ def march(system, vmin: float, vmax: float, tol: float = 1e-6, tangency: float =
     MarchResult
     """
     terms = state_terms(system)
-    lam_a, X_a, s_a = _solve(terms, vmin)
+    matrix = _assembler(terms)
+    lam_a, X_a, s_a = _eig_slopes(terms, matrix, vmin)
     solves = 1
-    if lam_a.real.max() > 1e-7:
+    if lam_a.real.max() > UNSTABLE_RATE:
         return MarchResult("unstable_at_vmin", vmin, lam_a, X_a, solves=solves)
-    a, x_max = vmin, vmax
-    h_min = 1e-7 * (x_max - a)
+    a, h_min = vmin, 1e-7 * (vmax - vmin)
     d = np.maximum(np.abs(lam_a.real), D_MIN)
     # first step: the error h**2 |lambda''| / 2 <= theta d with |lambda''| ~ 2 |s| / v (lambda ~ 1/v, the creep terms)
     h = h0 or float(np.min(np.sqrt(THETA * d * vmin / np.maximum(np.abs(s_a), 1e-300))))
-    h = min(max(h, 1e3 * h_min), x_max - a)
+    h = min(max(h, 1e3 * h_min), vmax - a)
+    prev = None  # (speed, eigenvalues) of the accepted point before a, in the same order
     while True:
-        b = min(a + h, x_max)
+        ahead = (s_a.real > 0) & (lam_a.real < -D_MIN)  # land a little past the first predicted crossing
+        if ahead.any():
+            h = min(h, max(LAND * float(np.min(-lam_a.real[ahead] / s_a.real[ahead])), 1e3 * h_min))
+        b = min(a + h, vmax)
         h = b - a
-        lam_b, X_b, s_b = _solve(terms, b)
+        lam_b = np.linalg.eigvals(matrix(b))
         solves += 1
         pred = lam_a + h * s_a
-        j = _match(pred, lam_b)
-        err = np.abs(lam_b[j] - pred) if j is not None else None
-        unstable = lam_b.real.max() > UNSTABLE_RATE  # as the sweep: a neutral mode (Re = 0 at every v) is not
-        if j is not None:  # an eigenvalue that ends the step unstable is measured against its larger distance
-            d_step = np.maximum(d, np.where(lam_b[j].real > 0, lam_b[j].real, 0.0))
-        if j is None or not np.all(np.isfinite(err)) or np.any(err > THETA * d_step):
+        lam_m = lam_b[_match(pred, lam_b)] if np.all(np.isfinite(lam_b)) else lam_b
+        err = np.abs(lam_m - pred)
+        d_step = np.maximum(d, lam_m.real)  # an eigenvalue that ends the step unstable: its larger distance
+        if not np.all(np.isfinite(err)) or np.any(err > THETA * d_step):
             if h <= 1.001 * h_min:
                 return MarchResult("confirm", a, solves=solves, confirm=True, reason="the step fell below h_min")
-            ratio = float(np.min(THETA * d_step / np.maximum(err, 1e-300))) if j is not None else 0.0
-            h = max(h_min, h * min(0.5, max(0.1, 0.9 * math.sqrt(max(ratio, 0.0)))))
+            ratio = float(np.min(THETA * d_step / np.maximum(err, 1e-300))) if np.all(np.isfinite(err)) else 0.0
+            h = max(h_min, h * min(0.5, max(0.1, 0.9 * math.sqrt(ratio))))
             continue
-        lam_m, s_m = lam_b[j], s_b[j]
-        if not unstable:
-            ra, rb = lam_a.real, lam_m.real
-            turning = (s_a.real > 0) & (s_m.real < 0)
-            for i in np.flatnonzero(turning & (np.maximum(ra, rb) > -100 * tangency)):
-                if _hermite_max(ra[i], rb[i], s_a[i].real, s_m[i].real, h) > -tangency:
-                    return MarchResult("confirm", b, solves=solves, confirm=True, reason="a near-tangency")
-        if unstable:
-            return _refine(terms, a, b, lam_b, X_b, s_b, solves, tol)
-        if b >= x_max:
+        if prev is None:  # the parabola with slope s_a at a
+            s_b = 2.0 * (lam_m - lam_a) / h - s_a
+        else:  # the parabola through the last three accepted points
+            f1 = (lam_m - lam_a) / h
+            s_b = f1 + h * (f1 - (lam_a - prev[1]) / (a - prev[0])) / (b - prev[0])
+        if lam_m.real.max() > UNSTABLE_RATE:
+            return _refine(terms, matrix, a, b, lam_a, lam_m, s_a, s_b, solves, tol)
+        ra, rb = lam_a.real, lam_m.real
+        turning = (s_a.real > 0) & (s_b.real < 0)
+        for i in np.flatnonzero(turning & (np.maximum(ra, rb) > -100 * tangency)):
+            if _hermite_max(ra[i], rb[i], s_a[i].real, s_b[i].real, h) > -tangency:
+                return MarchResult("confirm", b, solves=solves, confirm=True, reason="a near-tangency")
+        if b >= vmax:
             return MarchResult("stable", None, solves=solves)
         grow = float(np.min(np.sqrt(THETA * d / np.maximum(err, 1e-300 + 1e-12 * THETA * d))))
-        a, lam_a, X_a, s_a = b, lam_m, X_b[:, j], s_m
+        prev, a, lam_a, s_a = (a, lam_a), b, lam_m, s_b
         d = np.maximum(np.abs(lam_a.real), D_MIN)
         h = h * min(GROW, max(0.3, 0.9 * grow))
 
 
-def _refine(terms, lo: float, hi: float, lam, X, slope, solves: int, tol: float) -> MarchResult:
-    """Newton on the real part of the eigenvalues unstable at hi, inside the sign-checked bracket [lo, hi].
+def _refine(terms, matrix, lo: float, hi: float, lam_lo, lam_hi, s_lo, s_hi, solves: int, tol: float) -> MarchResult:
+    """The crossing inside the sign-checked bracket [lo, hi] by safeguarded secant steps on eigenvalues only.
 
-    The eigenvalues with Re > UNSTABLE_RATE at ``hi`` are followed (each iterate matched to its
-    linear prediction), so that a neutral mode (Re lambda = 0 at every speed, e.g. an undamped
-    decoupled roll) never decides the sign; f(v) is the largest real part among them, the bracket
-    keeps f(lo) <= 0 < f(hi), and a Newton step that would leave it is replaced by bisection.
+    f(v) is the largest real part among the eigenvalues that are unstable at ``hi`` or at any
+    iterate (each iterate matched to the chord between the bracket's ends), so that a neutral mode
+    (Re lambda = 0 at every speed) never decides the sign. The first iterate is the earliest root of
+    the tracked eigenvalues' cubic Hermite interpolants on the bracket, the next ones secant steps,
+    each replaced by bisection when it would leave the bracket or would not halve it. The mode and the
+    slope of the crossing come from one eigen-decomposition at the converged speed.
     """
-    pick = lam.real > UNSTABLE_RATE
-    track, rate, v_track = lam[pick], slope[pick], hi
-    v = hi
+    pick = lam_hi.real > UNSTABLE_RATE
+    h = hi - lo
+    roots = {
+        int(i): _hermite_root(lam_lo[i].real, lam_hi[i].real, s_lo[i].real, s_hi[i].real, h)
+        for i in np.flatnonzero(pick)
+    }
+    i = min(roots, key=roots.get)
+    x = roots[i]
+    c2, c3 = _hermite(lam_lo[i].real, lam_hi[i].real, s_lo[i].real, s_hi[i].real, h)
+    fp = s_lo[i].real + 2 * c2 * x + 3 * c3 * x**2  # the slope of that cubic at its root
+    v = lo + x
+    lam_v, v_old, f_old = lam_hi, None, 0.0
     for _ in range(60):
-        j = _assign(track + rate * (v - v_track), lam)
-        track, rate, v_track = lam[j], slope[j], v
-        i = int(np.argmax(track.real))
-        f, fp = track[i].real, rate[i].real
+        if not lo < v < hi:
+            v = 0.5 * (lo + hi)
+        width = hi - lo
+        lam_v = np.linalg.eigvals(matrix(v))
+        solves += 1
+        w = (v - lo) / (hi - lo)
+        lam_v = lam_v[_match(lam_lo + w * (lam_hi - lam_lo), lam_v)]
+        pick |= lam_v.real > UNSTABLE_RATE
+        f = lam_v.real[pick].max()
         if f > 0:
-            hi = v
+            hi, lam_hi = v, lam_v
         else:
-            lo = v
+            lo, lam_lo = v, lam_v
         if hi - lo <= tol:
             break
-        v_new = v - f / fp if fp > 0 and np.isfinite(fp) else 0.5 * (lo + hi)
-        if not lo < v_new < hi:
+        if v_old is not None and v != v_old:
+            fp = (f - f_old) / (v - v_old)
+        v_old, f_old = v, f
+        v_new = v - f / fp if fp > 0 and math.isfinite(fp) else 0.5 * (lo + hi)
+        if not lo < v_new < hi or (hi - lo > 0.5 * width and abs(v_new - v) > 0.25 * (hi - lo)):
             v_new = 0.5 * (lo + hi)
-        if abs(v_new - v) <= tol:  # Newton converges quadratically: v_new is well inside tol; keep the mode at v
+        if abs(v_new - v) <= 0.5 * tol:  # secant steps converge superlinearly: v_new is well inside tol
             v = v_new
             break
         v = v_new
-        lam, X, slope = _solve(terms, v)
-        solves += 1
-    k = int(j[i])
+    i = int(np.argmax(np.where(pick, lam_v.real, -np.inf)))
+    lam, X, slope = _eig_slopes(terms, matrix, v)
+    solves += 1
+    k = int(np.argmin(np.abs(lam - lam_v[i])))
     if lam[k].imag < 0:  # of a complex pair, the one with Im >= 0
         k = int(np.argmin(np.abs(lam - np.conj(lam[k]))))
     return MarchResult("critical", float(v), lam[k], X[:, k], slope[k].real, solves)
