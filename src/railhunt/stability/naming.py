@@ -46,13 +46,18 @@ def wheelset_parents(K: np.ndarray, bodies: Sequence[str], kinds: Sequence[str])
     """
     names = list(dict.fromkeys(bodies))
     kind = {b: k for b, k in zip(bodies, kinds)}
-    idx = {b: [i for i, x in enumerate(bodies) if x == b] for b in names}
-    bogies = [b for b in names if kind[b] == "bogie"]
+    bogies = [i for i, b in enumerate(names) if kind[b] == "bogie"]
+    wheelsets = [i for i, b in enumerate(names) if kind[b] == "wheelset"]
+    if not bogies or not wheelsets:
+        return {}
+    member = np.zeros((len(names), len(bodies)))  # body x coordinate, one-hot
+    member[[names.index(b) for b in bodies], np.arange(len(bodies))] = 1.0
+    coupling = member @ np.abs(np.asarray(K, dtype=float)) @ member.T  # sum of |K| over each pair of bodies
     out = {}
-    for w in (b for b in names if kind[b] == "wheelset"):
-        coupling = {g: float(np.abs(K[np.ix_(idx[w], idx[g])]).sum()) for g in bogies}
-        if coupling and max(coupling.values()) > 0:
-            out[w] = max(coupling, key=coupling.get)
+    for w in wheelsets:
+        row = coupling[w, bogies]
+        if row.max() > 0:
+            out[names[w]] = names[bogies[int(np.argmax(row))]]
     return out
 
 

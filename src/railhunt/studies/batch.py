@@ -5,8 +5,10 @@ parameter values, and their state forms from one batched solve. Each design then
 system (the terms of A(v), M and the names a mode needs) for the stability searches.
 
 Continuation (1-D studies, and each row of a map): design i starts from the critical speed and
-critical eigenvalue i w of design i - 1. Newton steps on Re(lambda)(v) = 0 of the eigenvalue of
-A_i(v) nearest i w (slope y^H A'(v) x / y^H x) find the new crossing; it is accepted when Newton
+critical eigenvalue i w of design i - 1 (extrapolated linearly from designs i - 2 and i - 1 when design i - 1
+was itself continued). Newton steps on Re(lambda)(v) = 0 of the eigenvalue of A_i(v) nearest
+the predicted one (eigenvalues only; its slope y^H A'(v) x / y^H x from the right and left
+eigenvectors of that one eigenvalue by inverse iteration) find the new crossing; it is accepted when Newton
 converges within the range, the frequency moved by less than 20 %, the crossing goes unstable,
 and A_i is stable just below it (at 0.999 v) and at vmin. Anything else falls back to the
 adaptive march. Continuation assumes that between neighbouring designs no other mode opens a
@@ -96,34 +98,58 @@ def design_systems(model, params_list) -> list:
     return out
 
 
-def _continue(system, v_prev: float, lam_prev: complex, vmin: float, vmax: float, tol: float):
-    """Newton from a neighbour's crossing; (speed, eigenvalue, eigenvector, solves) or None."""
+def _eigenvectors(A: np.ndarray, lam: complex):
+    """Right and left eigenvectors of A for its eigenvalue ``lam``: one step of inverse iteration each.
+
+    ``lam`` is an eigenvalue to rounding, so A - lam I is singular to rounding and one solve
+    amplifies the eigenvector's component by about 1 / eps over the others.
+    """
+    n = A.shape[0]
+    S = A - lam * np.eye(n)
+    start = np.linspace(1.0, 2.0, n)
+    try:
+        return np.linalg.solve(S, start), np.linalg.solve(S.conj().T, start)
+    except np.linalg.LinAlgError:  # exactly singular: shift off the eigenvalue by a rounding error
+        S = S - (1e-13 * max(1.0, abs(lam))) * np.eye(n)
+        return np.linalg.solve(S, start), np.linalg.solve(S.conj().T, start)
+
+
+def _continue(system, v_guess: float, lam_guess: complex, lam_prev: complex, vmin: float, vmax: float, tol: float):
+    """Newton from a predicted crossing; (speed, eigenvalue, eigenvector, solves) or None.
+
+    Each step computes the eigenvalues of A(v), takes the one nearest the predicted eigenvalue,
+    and its slope y^H A'(v) x / y^H x from eigenvectors by inverse iteration (no eigenvector matrix).
+    The mode's eigenvector is the one of the last step, within ``tol`` of the crossing.
+    """
     terms = getattr(system, "A_terms", None) or {0: system.A0, -1: system.A1}
-    v, solves = v_prev, 0
+    plain = sorted(terms) == [-1, 0]
+    v, target, solves = v_guess, lam_guess, 0
     for _ in range(8):
-        lam, X = np.linalg.eig(state_matrix(terms, v))
+        A = terms[0] + terms[-1] / v if plain else state_matrix(terms, v)
+        lam = np.linalg.eigvals(A)
         solves += 1
-        k = int(np.argmin(np.abs(lam - lam_prev)))
-        y = np.linalg.inv(X)[k]
-        slope = (y @ state_derivative(terms, v) @ X[:, k]).real
-        if not slope > 0:
+        k = int(np.argmin(np.abs(lam - target)))
+        x, y = _eigenvectors(A, lam[k])
+        dA = terms[-1] / (-v * v) if plain else state_derivative(terms, v)
+        slope = (y.conj() @ (dA @ x)) / (y.conj() @ x)
+        if not slope.real > 0:
             return None
-        step = -lam[k].real / slope
+        step = -lam[k].real / slope.real
         v += step
+        target = lam[k] + step * slope  # the eigenvalue at the new speed, to second order
         if not vmin < v < vmax:
             return None
         if abs(step) < tol:
             break
     else:
         return None
-    lam_k = lam[k]
-    if abs(lam_k.imag - lam_prev.imag) > 0.2 * abs(lam_prev.imag):
+    if abs(target.imag - lam_prev.imag) > 0.2 * abs(lam_prev.imag):
         return None
     below = np.linalg.eigvals(state_matrix(terms, np.array([v * 0.999, vmin]))).real.max()
     solves += 2
     if below > 0:
         return None
-    return v, lam_k, X[:, k], solves
+    return v, target, x, solves
 
 
 def critical_rows(systems, *, method: str = "adaptive", continuation: bool = False, **options) -> list[tuple]:
@@ -148,21 +174,27 @@ def critical_rows(systems, *, method: str = "adaptive", continuation: bool = Fal
 
     vmin, vmax = options.get("vmin", 1.0), options.get("vmax", 150.0)
     tol = options.get("tol") or 1e-6
-    out, prev = [], None
+    out, prev, before = [], None, None  # the last two crossings (speed, eigenvalue)
     for system in systems:
         if continuation and prev is not None:
-            got = _continue(system, prev[0], prev[1], vmin, vmax, tol)
+            v0, lam0 = prev
+            if before is not None:  # extrapolate from the two neighbours
+                v0, lam0 = 2 * prev[0] - before[0], 2 * prev[1] - before[1]
+                if not vmin < v0 < vmax:
+                    v0, lam0 = prev
+            got = _continue(system, v0, lam0, prev[1], vmin, vmax, tol)
             if got is not None:
                 v, lam, x, solves = got
                 mode = mode_from_eigenvector(system, v, lam, x)
                 out.append(("critical", v, mode.frequency_hz, mode.name, solves, "continuation"))
-                prev = (v, lam)
+                prev, before = (v, lam), prev
                 continue
         r = critical_speed(system, method, **options)
         if r.status == "critical":
             out.append((r.status, r.speed, r.mode.frequency_hz, r.mode.name, r.eigensolves, r.method))
-            prev = (r.speed, r.mode.eigenvalue if r.mode.eigenvalue.imag >= 0 else r.mode.eigenvalue.conjugate())
+            lam = r.mode.eigenvalue if r.mode.eigenvalue.imag >= 0 else r.mode.eigenvalue.conjugate()
+            prev, before = (r.speed, lam), None
         else:
             out.append((r.status, math.nan, math.nan, "", r.eigensolves, r.method))
-            prev = None
+            prev, before = None, None
     return out

@@ -35,7 +35,8 @@ def _evaluate(task) -> list[tuple]:
     options = dict(options)
     row = options.pop("row_length", None) or len(designs)
     model = _model(ref)
-    params = [model.parameters(preset=preset, overrides={**explicit, **design}) for design in designs]
+    base = model.parameters(preset=preset, overrides=explicit)
+    params = [base.updated(design, "study") for design in designs]  # derived defaults (c_g) follow each design
     systems = design_systems(model, params)
     out = []
     for i in range(0, len(systems), row):  # continuation restarts at each row of a map
@@ -61,7 +62,9 @@ def evaluate(model, params, designs: list[dict], *, options: dict, **run) -> lis
             model.parameter_info(name)
     # ~4 tasks per core, at least 25 designs each so that continuation has neighbours; the same chunks
     # however the tasks run, so serial, process-pool and Dask runs give the same numbers
-    chunk = max(1, min(200, max(25, math.ceil(len(designs) / (4 * (os.cpu_count() or 1))))))
+    # (with continuation, one task per core: each task's first design is marched, the others continued)
+    per_core = 1 if options.get("continuation") else 4
+    chunk = max(1, min(200, max(25, math.ceil(len(designs) / (per_core * (os.cpu_count() or 1))))))
     row = options.get("row_length")
     if row:
         chunk = max(row, chunk // row * row)  # whole rows per task
