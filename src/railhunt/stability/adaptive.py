@@ -20,7 +20,8 @@ Re > 0 at the end of a step, the first crossing is bracketed in [a, b]: the earl
 the cubic Hermite interpolants (values and slopes at a and b) of the unstable eigenvalues' real
 parts, then secant steps on the spectral abscissa of those eigenvalues, each kept inside the
 bracket (bisection when it would leave it) and the bracket updated by the sign, give the speed
-to ``tol``; one eigen-decomposition there gives the mode and the exact slope.
+to ``tol``; the eigenvalues there and the critical one's eigenvectors by inverse iteration
+(:mod:`railhunt.stability.eigvec`) give the mode and the exact slope.
 
 Why it does not step over a window
 ----------------------------------
@@ -56,6 +57,7 @@ import math
 
 import numpy as np
 
+from railhunt.stability.eigvec import eigenvalue_slope, eigenvectors_of
 from railhunt.stability.modes import UNSTABLE_RATE, mode_from_eigenvector
 from railhunt.stability.result import CriticalSpeed, Crossing
 from railhunt.stability.speedpoly import state_derivative, state_terms
@@ -224,7 +226,7 @@ def _refine(terms, matrix, lo: float, hi: float, lam_lo, lam_hi, s_lo, s_hi, sol
     (Re lambda = 0 at every speed) never decides the sign. The first iterate is the earliest root of
     the tracked eigenvalues' cubic Hermite interpolants on the bracket, the next ones secant steps,
     each replaced by bisection when it would leave the bracket or would not halve it. The mode and the
-    slope of the crossing come from one eigen-decomposition at the converged speed.
+    slope of the crossing come from the eigenvalues at the converged speed and inverse iteration.
     """
     pick = lam_hi.real > UNSTABLE_RATE
     h = hi - lo
@@ -265,12 +267,14 @@ def _refine(terms, matrix, lo: float, hi: float, lam_lo, lam_hi, s_lo, s_hi, sol
             break
         v = v_new
     i = int(np.argmax(np.where(pick, lam_v.real, -np.inf)))
-    lam, X, slope = _eig_slopes(terms, matrix, v)
+    A = matrix(v)
+    lam = np.linalg.eigvals(A)
     solves += 1
     k = int(np.argmin(np.abs(lam - lam_v[i])))
     if lam[k].imag < 0:  # of a complex pair, the one with Im >= 0
         k = int(np.argmin(np.abs(lam - np.conj(lam[k]))))
-    return MarchResult("critical", float(v), lam[k], X[:, k], slope[k].real, solves)
+    x, y = eigenvectors_of(A, lam[k])
+    return MarchResult("critical", float(v), lam[k], x, eigenvalue_slope(x, y, state_derivative(terms, v)).real, solves)
 
 
 def to_critical(system, r: MarchResult, vmin: float, vmax: float, tol: float) -> CriticalSpeed:

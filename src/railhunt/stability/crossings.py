@@ -34,8 +34,9 @@ is u = u0 - 1/mu with mu an eigenvalue of W B_{-1}[R, C].
 
 Each candidate speed is then checked and polished on A(v) itself: the eigenvalue nearest the
 axis must be i w (not a real pair sigma, -sigma), one or two Newton steps on Re(lambda)(v) = 0
-with d lambda/dv = y^H A'(v) x / y^H x (x, y right and left eigenvectors) give the speed to
-rounding, and the sign of that slope is the direction. :func:`crossings_qz` solves the full
+with d lambda/dv = y^H A'(v) x / y^H x (x, y right and left eigenvectors of that eigenvalue alone,
+by inverse iteration: :mod:`railhunt.stability.eigvec`) give the speed to rounding, and the sign
+of that slope is the direction. :func:`crossings_qz` solves the full
 linearized pencil by QZ instead (order D N; 0.3 s for coach17) and is kept as the test oracle.
 
 There is no sweep, so no crossing can fall between sweep points: a mode unstable in a window
@@ -59,6 +60,7 @@ import numpy as np
 from railhunt.errors import RailhuntError
 from railhunt.model.system import check_speed
 from railhunt.stability.bialternate import bialternate_sum, pairs_touching
+from railhunt.stability.eigvec import eigenvalue_slope, eigenvectors_of
 from railhunt.stability.modes import mode_from_eigenvector
 from railhunt.stability.result import Crossing
 from railhunt.stability.speedpoly import state_derivative, state_matrix, state_terms
@@ -184,8 +186,6 @@ def _candidates_divergence(terms, vmin: float, vmax: float) -> np.ndarray:
 
 def _polish(system, terms, u: np.ndarray, vmin: float, vmax: float, divergence: bool) -> tuple[list[Crossing], int]:
     """Check each candidate on A(v) and refine it by Newton steps on Re(lambda) = 0; the eigensolves used."""
-    import scipy.linalg as sl
-
     real = u[(np.abs(u.imag) <= _IMAG * np.abs(u)) & (u.real > 0)].real
     speeds = np.sort(1.0 / real)
     speeds = speeds[(speeds >= vmin * (1 - 1e-9)) & (speeds <= vmax * (1 + 1e-9))]
@@ -193,7 +193,8 @@ def _polish(system, terms, u: np.ndarray, vmin: float, vmax: float, divergence: 
     solves = 0
     for v in speeds:
         for _ in range(3):
-            lam, left, right = sl.eig(state_matrix(terms, v), left=True, right=True)
+            A = state_matrix(terms, v)
+            lam = np.linalg.eigvals(A)
             solves += 1
             if divergence:
                 k = int(np.argmin(np.abs(lam) + (np.abs(lam.imag) > 0) * 1e300))
@@ -202,9 +203,9 @@ def _polish(system, terms, u: np.ndarray, vmin: float, vmax: float, divergence: 
             lam_k = lam[k]
             if not np.isfinite(lam_k) or abs(lam_k.real) > 1e-6 * max(1.0, abs(lam_k)):
                 break  # a real pair sigma, -sigma (or no real eigenvalue near 0): not a crossing
-            x, y = right[:, k], left[:, k]
-            slope = float(np.real(np.conj(y) @ state_derivative(terms, v) @ x / (np.conj(y) @ x)))
-            step = -lam_k.real / slope if slope else 0.0
+            x, y = eigenvectors_of(A, lam_k)
+            slope = eigenvalue_slope(x, y, state_derivative(terms, v)).real
+            step = -lam_k.real / slope if slope and np.isfinite(slope) else 0.0
             v_new = float(v + step)
             done = abs(step) <= 1e-10 * v or not (0.5 * v < v_new < 2 * v)
             v = v_new if 0.5 * v < v_new < 2 * v else v

@@ -52,7 +52,8 @@ def wheelset_parents(K: np.ndarray, bodies: Sequence[str], kinds: Sequence[str])
         return {}
     member = np.zeros((len(names), len(bodies)))  # body x coordinate, one-hot
     member[[names.index(b) for b in bodies], np.arange(len(bodies))] = 1.0
-    coupling = member @ np.abs(np.asarray(K, dtype=float)) @ member.T  # sum of |K| over each pair of bodies
+    nb = len(bodies)
+    coupling = member @ np.abs(np.asarray(K, dtype=float)[:nb, :nb]) @ member.T  # sum of |K| over each pair of bodies
     out = {}
     for w in wheelsets:
         row = coupling[w, bogies]

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from railhunt.stability.critical import critical_speed
+from railhunt.stability.eigvec import eigenvalue_slope, eigenvectors_of
 from railhunt.stability.speedpoly import state_derivative, state_matrix
 
 __all__ = ["DesignSystem", "design_systems", "critical_rows"]
@@ -98,22 +99,6 @@ def design_systems(model, params_list) -> list:
     return out
 
 
-def _eigenvectors(A: np.ndarray, lam: complex):
-    """Right and left eigenvectors of A for its eigenvalue ``lam``: one step of inverse iteration each.
-
-    ``lam`` is an eigenvalue to rounding, so A - lam I is singular to rounding and one solve
-    amplifies the eigenvector's component by about 1 / eps over the others.
-    """
-    n = A.shape[0]
-    S = A - lam * np.eye(n)
-    start = np.linspace(1.0, 2.0, n)
-    try:
-        return np.linalg.solve(S, start), np.linalg.solve(S.conj().T, start)
-    except np.linalg.LinAlgError:  # exactly singular: shift off the eigenvalue by a rounding error
-        S = S - (1e-13 * max(1.0, abs(lam))) * np.eye(n)
-        return np.linalg.solve(S, start), np.linalg.solve(S.conj().T, start)
-
-
 def _continue(system, v_guess: float, lam_guess: complex, lam_prev: complex, vmin: float, vmax: float, tol: float):
     """Newton from a predicted crossing; (speed, eigenvalue, eigenvector, solves) or None.
 
@@ -129,9 +114,8 @@ def _continue(system, v_guess: float, lam_guess: complex, lam_prev: complex, vmi
         lam = np.linalg.eigvals(A)
         solves += 1
         k = int(np.argmin(np.abs(lam - target)))
-        x, y = _eigenvectors(A, lam[k])
-        dA = terms[-1] / (-v * v) if plain else state_derivative(terms, v)
-        slope = (y.conj() @ (dA @ x)) / (y.conj() @ x)
+        x, y = eigenvectors_of(A, lam[k])
+        slope = eigenvalue_slope(x, y, terms[-1] / (-v * v) if plain else state_derivative(terms, v))
         if not slope.real > 0:
             return None
         step = -lam[k].real / slope.real
