@@ -204,10 +204,14 @@ def _polish(system, terms, u: np.ndarray, vmin: float, vmax: float, divergence: 
             if not np.isfinite(lam_k) or abs(lam_k.real) > 1e-6 * max(1.0, abs(lam_k)):
                 break  # a real pair sigma, -sigma (or no real eigenvalue near 0): not a crossing
             x, y = eigenvectors_of(A, lam_k)
-            slope = eigenvalue_slope(x, y, state_derivative(terms, v)).real
+            rate = eigenvalue_slope(x, y, state_derivative(terms, v))
+            slope = rate.real
             step = -lam_k.real / slope if slope and np.isfinite(slope) else 0.0
+            if abs(step) <= 1e-7 * v:  # Newton's next error is of order step**2: below rounding; no new solve
+                v, lam_k = float(v + step), lam_k + step * rate
+                break
             v_new = float(v + step)
-            done = abs(step) <= 1e-10 * v or not (0.5 * v < v_new < 2 * v)
+            done = not (0.5 * v < v_new < 2 * v)
             v = v_new if 0.5 * v < v_new < 2 * v else v
             if done:
                 break
