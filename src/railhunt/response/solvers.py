@@ -28,11 +28,10 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import linalg
-from scipy.integrate import solve_ivp
 
 from railhunt.errors import RailhuntError
 from railhunt.progress import Progress
+from railhunt.response.matexp import expm
 
 __all__ = ["Problem", "Solution", "SOLVERS", "exact", "foh", "rk4", "scipy", "rk4_stable_step", "recurrence"]
 
@@ -153,7 +152,7 @@ def foh(problem: Problem) -> Solution:
     aug[:n2, :n2] = A * dt
     aug[:n2, n2 : n2 + m] = G * dt
     aug[n2 : n2 + m, n2 + m :] = np.eye(m)
-    E = linalg.expm(aug)
+    E = expm(aug)
     Phi, Gam1, Gam2 = E[:n2, :n2], E[:n2, n2 : n2 + m], E[:n2, n2 + m :]
     drive = U[:-1] @ Gam1.T + (U[1:] - U[:-1]) @ Gam2.T
     state = recurrence(Phi, problem.x0, drive, problem.steps)
@@ -179,7 +178,7 @@ def exact(problem: Problem) -> Solution:
     A, G, t = problem.A, problem.G, problem.t
     if problem.harmonic is None:
         return foh(problem)
-    Phi = linalg.expm(A * problem.dt)
+    Phi = expm(A * problem.dt)
     w, u = problem.harmonic
     if not np.any(u):
         free = recurrence(Phi, problem.x0, None, problem.steps)
@@ -314,6 +313,8 @@ def scipy(
         extra["max_step"] = max_step
     t = problem.t
     try:
+        from scipy.integrate import solve_ivp  # SciPy only for this solver
+
         sol = solve_ivp(rhs, (0.0, t[-1]), problem.x0, method=method, t_eval=t, rtol=rtol, atol=atol, **extra)
     except ValueError as exc:
         raise RailhuntError(f"scipy method {method!r}: {exc}") from None
