@@ -12,7 +12,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from railhunt.model.results import to_dataframe
 from railhunt.model.system import LinearSystem, check_speed
@@ -131,6 +130,8 @@ def root_locus(system: LinearSystem, speeds: np.ndarray) -> RootLocus:
         vec = _normalized(vec)
         mac = np.abs(vec_prev.conj().T @ vec) ** 2  # modes x candidates
         dist = np.abs(lam_prev[:, None] - lam[None, :]) / (np.abs(lam_prev[:, None]) + np.abs(lam[None, :]) + 1.0)
+        from scipy.optimize import linear_sum_assignment  # SciPy only when a root locus is drawn
+
         rows, cols = linear_sum_assignment(1.0 - mac + 0.1 * dist)
         order = cols[np.argsort(rows)]
         lam_prev, vec_prev = lam[order], vec[:, order]

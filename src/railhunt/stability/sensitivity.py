@@ -16,7 +16,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sl
 
 from railhunt.errors import RailhuntError
 from railhunt.stability.critical import CriticalSpeed, critical_speed
@@ -79,6 +78,8 @@ def sensitivities(model, params, result: CriticalSpeed | None = None, rel_step: 
     if result.status != "critical":
         raise RailhuntError(f"no critical speed to differentiate ({result.status})")
     v = result.speed
+    import scipy.linalg as sl  # SciPy only when sensitivities are asked for
+
     lam, left, right = sl.eig(system.state_matrix(v), left=True, right=True)
     k = int(np.argmin(np.abs(lam - result.mode.eigenvalue)))
     x, y = right[:, k], left[:, k]
