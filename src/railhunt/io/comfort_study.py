@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from railhunt.io.output import output_folder, write_json
-from railhunt.io.plots import plt, save
+from railhunt.io.figures import finish, plt
+from railhunt.io.output import output_folder, write_csv, write_json
 from railhunt.model.units import display_unit as display
 
 __all__ = ["plot_comfort_study", "write_comfort_study"]
@@ -17,27 +17,21 @@ def plot_comfort_study(result, stem: Path, title: str = "") -> list[Path]:
     Parameters
     ----------
     result : railhunt.studies.comfort_study.ComfortStudyResult
-        The study.
-    stem : Path
-        File stem (PNG and SVG are written).
-    title : str
-        Figure title.
+        The study: one value of the comfort output per value of the parameter.
+    stem, title
+        As for :func:`railhunt.io.figures.finish`.
 
     Returns
     -------
-    list of Path
-        STEM.png and STEM.svg.
+    list of pathlib.Path
+        The output against the parameter value, ``stem``.png and ``stem``.svg, both.
     """
     scale, unit = display(result.unit)
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.plot(result.values * scale, result.value, "o-", ms=3)
-    ax.set_xlabel(f"{result.parameter} ({unit})")
     label = result.output if result.output_unit == "1" else f"{result.output} ({result.output_unit})"
-    ax.set_ylabel(label)
-    ax.grid(alpha=0.3)
-    ax.set_title(title or f"{result.output} at {result.speed:g} m/s on {result.track}", fontsize=10)
-    fig.tight_layout()
-    return save(fig, stem)
+    title = title or f"{result.output} at {result.speed:g} m/s on {result.track}"
+    return finish(fig, stem, title, ax, xlabel=f"{result.parameter} ({unit})", ylabel=label)
 
 
 def write_comfort_study(result, folder, title: str = "") -> list[Path]:
@@ -47,20 +41,16 @@ def write_comfort_study(result, folder, title: str = "") -> list[Path]:
     ----------
     result : railhunt.studies.comfort_study.ComfortStudyResult
         The study.
-    folder : path
-        Output folder.
-    title : str
-        Figure title.
+    folder, title
+        As for :func:`railhunt.io.writers.write_study`.
 
     Returns
     -------
     list of Path
-        The files written.
+        The files in ``folder`` (CSV, JSON, PNG and SVG), sorted by name.
     """
     with output_folder(folder) as tmp:
-        rows = [f"value,{result.output}"]
-        rows += [f"{x:.10g},{v:.10g}" for x, v in zip(result.values, result.value)]
-        (tmp / "study.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
+        write_csv(tmp / "study.csv", ["value", result.output], [result.values, result.value])
         write_json(tmp / "study.json", result.to_dict())
         plot_comfort_study(result, tmp / "study", title)
         names = sorted(p.name for p in tmp.iterdir())

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
+from railhunt.io.figures import finish, plt
 from railhunt.io.output import output_folder, write_csv, write_json
-from railhunt.io.plots import plt, save
 
 __all__ = ["plot_creep_laws", "plot_bifurcation", "plot_ramp", "write_critical"]
 
@@ -18,7 +18,7 @@ def plot_creep_laws(stem: Path, *, f11: float = 9.74e6, N: float = 51250.0, mu: 
     Parameters
     ----------
     stem : pathlib.Path
-        Path of the figure without its suffix.
+        As for :func:`railhunt.io.figures.finish`.
     f11 : float, optional
         Kalker's longitudinal coefficient, N.
     N : float, optional
@@ -31,7 +31,7 @@ def plot_creep_laws(stem: Path, *, f11: float = 9.74e6, N: float = 51250.0, mu: 
     Returns
     -------
     list of pathlib.Path
-        The files written, ``stem``.png and ``stem``.svg.
+        One curve per creep law; ``stem``.png and ``stem``.svg.
     """
     from railhunt.nonlinear.creep import LAWS
 
@@ -45,13 +45,8 @@ def plot_creep_laws(stem: Path, *, f11: float = 9.74e6, N: float = 51250.0, mu: 
         )
     ax.axhline(mu * N / 1e3, color="k", lw=0.7, ls=":", label="mu N")
     ax.set_ylim(0, 1.6 * mu * N / 1e3)
-    ax.set_xlabel("longitudinal creepage (per mille)")
-    ax.set_ylabel("creep force (kN)")
-    ax.set_title(f"creep laws, f11 = {f11 / 1e6:.3g} MN, N = {N / 1e3:.4g} kN, mu = {mu:g}", fontsize=10)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    return save(fig, stem)
+    title = f"creep laws, f11 = {f11 / 1e6:.3g} MN, N = {N / 1e3:.4g} kN, mu = {mu:g}"
+    return finish(fig, stem, title, ax, xlabel="longitudinal creepage (per mille)", ylabel="creep force (kN)", legend=8)
 
 
 def plot_bifurcation(result, stem: Path, title: str = "") -> list[Path]:
@@ -61,15 +56,13 @@ def plot_bifurcation(result, stem: Path, title: str = "") -> list[Path]:
     ----------
     result : NonlinearCriticalSpeed
         A continuation result (its ``branches``); speeds drawn in km/h, amplitudes in mm.
-    stem : pathlib.Path
-        Path of the figure without its suffix.
-    title : str, optional
-        Figure title.
+    stem, title
+        As for :func:`railhunt.io.figures.finish`.
 
     Returns
     -------
     list of pathlib.Path
-        The files written, ``stem``.png and ``stem``.svg.
+        The diagram of the branches that were found, as PNG and SVG: ``stem``.png and ``stem``.svg.
     """
     cyc = [b for b in result.branches if b.branch == "limit cycle"]
     cen = [b for b in result.branches if b.branch == "centred"]
@@ -87,13 +80,8 @@ def plot_bifurcation(result, stem: Path, title: str = "") -> list[Path]:
         ax.axvline(result.linear_critical_speed * 3.6, color="tab:red", lw=0.8, ls=":", label="Hopf (linear)")
     if result.nonlinear_critical_speed:
         ax.axvline(result.nonlinear_critical_speed * 3.6, color="tab:green", lw=0.8, ls=":", label="fold (nonlinear)")
-    ax.set_xlabel("speed (km/h)")
-    ax.set_ylabel("lateral amplitude relative to the track (mm)")
-    ax.set_title(title or "bifurcation diagram", fontsize=10)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    return save(fig, stem)
+    ylabel = "lateral amplitude relative to the track (mm)"
+    return finish(fig, stem, title or "bifurcation diagram", ax, xlabel="speed (km/h)", ylabel=ylabel, legend=7)
 
 
 def plot_ramp(result, stem: Path, title: str = "") -> list[Path]:
@@ -102,16 +90,14 @@ def plot_ramp(result, stem: Path, title: str = "") -> list[Path]:
     Parameters
     ----------
     result : NonlinearCriticalSpeed
-        A ramp result (its ``ramp`` data); speeds drawn in km/h, amplitudes in mm.
-    stem : pathlib.Path
-        Path of the figure without its suffix.
-    title : str, optional
-        Figure title.
+        A ramp result: the peaks in its ``ramp`` data are drawn as dots (speed in km/h, amplitude in mm).
+    stem, title
+        As for :func:`railhunt.io.figures.finish`.
 
     Returns
     -------
     list of pathlib.Path
-        The files written, ``stem``.png and ``stem``.svg.
+        Peaks (``stem``.png and ``stem``.svg).
     """
     fig, ax = plt.subplots(figsize=(7.5, 4))
     r = result.ramp
@@ -121,13 +107,8 @@ def plot_ramp(result, stem: Path, title: str = "") -> list[Path]:
     if result.linear_critical_speed:
         ax.axvline(result.linear_critical_speed * 3.6, color="tab:red", lw=0.8, ls=":", label="Hopf (linear)")
     ax.invert_xaxis()
-    ax.set_xlabel("speed (km/h), decreasing")
-    ax.set_ylabel("peaks of |y1 - eta1| (mm)")
-    ax.set_title(title or "deceleration ramp", fontsize=10)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    return save(fig, stem)
+    labels = {"xlabel": "speed (km/h), decreasing", "ylabel": "peaks of |y1 - eta1| (mm)"}
+    return finish(fig, stem, title or "deceleration ramp", ax, **labels, legend=8)
 
 
 def write_critical(result, folder, figures: bool = True, title: str = "") -> list[Path]:

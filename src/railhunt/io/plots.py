@@ -4,39 +4,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from railhunt.model.units import display_unit as display  # noqa: E402
+from railhunt.io.figures import finish, plt, save
+from railhunt.model.units import display_unit as display
 
 __all__ = ["plot_response", "plot_axle_speeds", "plot_study", "plot_map", "plot_root_locus", "save", "display"]
 
 _SCALE = {"m": (1e3, "mm"), "rad": (1e3, "mrad")}
-
-
-def save(fig, stem: Path) -> list[Path]:
-    """Write ``stem``.png and ``stem``.svg and close the figure.
-
-    Parameters
-    ----------
-    fig : matplotlib.figure.Figure
-        The figure.
-    stem : Path
-        The path without its suffix.
-
-    Returns
-    -------
-    list of Path
-        The PNG and the SVG.
-    """
-    paths = [stem.with_suffix(".png"), stem.with_suffix(".svg")]
-    fig.savefig(paths[0], dpi=110)
-    fig.savefig(paths[1])
-    plt.close(fig)
-    return paths
 
 
 def plot_response(response, stem: Path, title: str = "") -> list[Path]:
@@ -45,16 +20,14 @@ def plot_response(response, stem: Path, title: str = "") -> list[Path]:
     Parameters
     ----------
     response : railhunt.response.data.Response
-        The run.
-    stem : Path
-        Where to write, without suffix (PNG and SVG).
-    title : str
-        Figure title (a default describes the content).
+        The run; its coordinates are drawn against time in display units (mm, mrad).
+    stem, title
+        As for :func:`railhunt.io.figures.finish`.
 
     Returns
     -------
-    list of Path
-        STEM.png and STEM.svg.
+    list of pathlib.Path
+        ``stem``.png and ``stem``.svg.
     """
     groups: dict[tuple[str, str], list[int]] = {}
     kinds = response.kinds or response.bodies
@@ -77,9 +50,7 @@ def plot_response(response, stem: Path, title: str = "") -> list[Path]:
         ax.set_visible(False)
     for ax in axes[-1]:
         ax.set_xlabel("time (s)")
-    fig.suptitle(title or f"response at {response.speed:g} m/s ({response.speed * 3.6:.0f} km/h)", fontsize=10)
-    fig.tight_layout()
-    return save(fig, stem)
+    return finish(fig, stem, title or f"response at {response.speed:g} m/s ({response.speed * 3.6:.0f} km/h)")
 
 
 def plot_axle_speeds(runs: list[tuple[str, object]], stem: Path, coordinate: str | None = None) -> list[Path]:
@@ -89,15 +60,15 @@ def plot_axle_speeds(runs: list[tuple[str, object]], stem: Path, coordinate: str
     ----------
     runs : list of (str, Response)
         A label and a run for each panel.
-    stem : Path
-        Where to write, without suffix (PNG and SVG).
+    stem : pathlib.Path
+        As for :func:`railhunt.io.figures.finish`.
     coordinate : str, optional
         The coordinate shown (default: the first wheelset's lateral displacement).
 
     Returns
     -------
-    list of Path
-        STEM.png and STEM.svg.
+    list of pathlib.Path
+        One panel per run: ``stem``.png and ``stem``.svg.
     """
     if coordinate is None:
         first = runs[0][1]
@@ -109,8 +80,7 @@ def plot_axle_speeds(runs: list[tuple[str, object]], stem: Path, coordinate: str
         ax.set_ylabel(f"{coordinate} (mm)")
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("time (s)")
-    fig.tight_layout()
-    return save(fig, stem)
+    return finish(fig, stem, "")
 
 
 def plot_study(result, stem: Path, title: str = "", claim_points=()) -> list[Path]:
@@ -119,30 +89,26 @@ def plot_study(result, stem: Path, title: str = "", claim_points=()) -> list[Pat
     Parameters
     ----------
     result : railhunt.studies.study.StudyResult
-        The study.
+        The study; its parameter is drawn in display units, the speed in m/s and km/h.
     stem, title
-        As for :func:`plot_response`.
+        As for :func:`railhunt.io.figures.finish`.
     claim_points : sequence of float
         Parameter values marked by a dashed line (the paper's).
 
     Returns
     -------
-    list of Path
-        STEM.png and STEM.svg.
+    list of pathlib.Path
+        The curve, ``stem``.png and ``stem``.svg.
     """
     scale, unit = display(result.unit)
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.plot(result.values * scale, result.critical_speed, "o-", ms=3)
     for x in claim_points:
         ax.axvline(x * scale, color="0.6", ls="--", lw=0.8)
-    ax.set_xlabel(f"{result.parameter} ({unit})")
-    ax.set_ylabel("linear critical speed (m/s)")
     sec = ax.secondary_yaxis("right", functions=(lambda v: v * 3.6, lambda k: k / 3.6))
     sec.set_ylabel("km/h")
-    ax.grid(alpha=0.3)
-    ax.set_title(title or f"critical speed against {result.parameter}", fontsize=10)
-    fig.tight_layout()
-    return save(fig, stem)
+    labels = {"xlabel": f"{result.parameter} ({unit})", "ylabel": "linear critical speed (m/s)"}
+    return finish(fig, stem, title or f"critical speed against {result.parameter}", ax, **labels)
 
 
 def plot_map(result, stem: Path, title: str = "") -> list[Path]:
@@ -153,12 +119,12 @@ def plot_map(result, stem: Path, title: str = "") -> list[Path]:
     result : railhunt.studies.study.MapResult
         The map, drawn as filled contours with labelled lines.
     stem, title
-        As for :func:`plot_response`.
+        As for :func:`railhunt.io.figures.finish`.
 
     Returns
     -------
-    list of Path
-        STEM.png and STEM.svg.
+    list of pathlib.Path
+        The filled contours, in ``stem``.png and ``stem``.svg.
     """
     (s1, u1), (s2, u2) = display(result.units[0]), display(result.units[1])
     X, Y = np.meshgrid(result.values1 * s1, result.values2 * s2, indexing="ij")
@@ -169,12 +135,8 @@ def plot_map(result, stem: Path, title: str = "") -> list[Path]:
     ax.clabel(cs, fmt="%.0f", fontsize=7)
     fig.colorbar(cf, ax=ax, label="critical speed (m/s)")
     ax.plot(result.base[0] * s1, result.base[1] * s2, "r*", ms=10, label="base design")
-    ax.set_xlabel(f"{result.parameters[0]} ({u1})")
-    ax.set_ylabel(f"{result.parameters[1]} ({u2})")
-    ax.legend(fontsize=8)
-    ax.set_title(title or "critical speed map", fontsize=10)
-    fig.tight_layout()
-    return save(fig, stem)
+    labels = {"xlabel": f"{result.parameters[0]} ({u1})", "ylabel": f"{result.parameters[1]} ({u2})"}
+    return finish(fig, stem, title or "critical speed map", ax, **labels, grid=False, legend=8)
 
 
 def plot_root_locus(locus, stem: Path, title: str = "", fmax: float = 12.0) -> list[Path]:
@@ -183,16 +145,16 @@ def plot_root_locus(locus, stem: Path, title: str = "", fmax: float = 12.0) -> l
     Parameters
     ----------
     locus : railhunt.stability.rootlocus.RootLocus
-        The locus.
+        The locus: eigenvalues, damping ratios and frequencies of the tracked modes at each speed.
     stem, title
-        As for :func:`plot_response`.
+        As for :func:`railhunt.io.figures.finish`.
     fmax : float
         Highest frequency shown, Hz.
 
     Returns
     -------
-    list of Path
-        STEM.png and STEM.svg.
+    list of pathlib.Path
+        Three panels side by side in ``stem``.png and ``stem``.svg.
     """
     fig, axes = plt.subplots(1, 3, figsize=(17, 5))
     osc = [k for k in range(locus.eigenvalues.shape[1]) if np.all(locus.eigenvalues[:, k].imag > 1e-6)]
@@ -222,6 +184,4 @@ def plot_root_locus(locus, stem: Path, title: str = "", fmax: float = 12.0) -> l
     axes[2].set_ylim(0, fmax)
     for ax in axes:
         ax.grid(alpha=0.3)
-    fig.suptitle(title or "root locus", fontsize=10)
-    fig.tight_layout(rect=(0, 0, 0.83, 1))
-    return save(fig, stem)
+    return finish(fig, stem, title or "root locus", rect=(0, 0, 0.83, 1))

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from railhunt.io.plots import plt, save
+from railhunt.io.figures import finish, plt
 
 __all__ = ["plot_frf", "plot_comfort_speed"]
 
@@ -18,15 +18,13 @@ def plot_frf(response, stem: Path, title: str = "") -> list[Path]:
     ----------
     response : FrequencyResponse
         The frequency response; frequencies drawn in Hz.
-    stem : pathlib.Path
-        Path of the figure without its suffix.
-    title : str, optional
-        Figure title.
+    stem, title
+        As for :func:`railhunt.io.figures.finish`.
 
     Returns
     -------
     list of pathlib.Path
-        The files written, ``stem``.png and ``stem``.svg.
+        Magnitude above and phase below, written to ``stem``.png and ``stem``.svg.
     """
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
     for name, unit, h in zip(response.names, response.units, response.H):
@@ -39,9 +37,7 @@ def plot_frf(response, stem: Path, title: str = "") -> list[Path]:
     ax2.set_xlabel("frequency (Hz)")
     ax2.set_yticks(range(-180, 181, 90))
     ax2.grid(True, which="both", lw=0.3)
-    ax1.set_title(title or f"frequency response at {response.speed:g} m/s", fontsize=9)
-    fig.tight_layout()
-    return save(fig, stem)
+    return finish(fig, stem, title or f"frequency response at {response.speed:g} m/s", ax1, grid=False, fontsize=9)
 
 
 def plot_comfort_speed(curves, stem: Path, title: str = "", critical_speed: float | None = None) -> list[Path]:
@@ -51,17 +47,15 @@ def plot_comfort_speed(curves, stem: Path, title: str = "", critical_speed: floa
     ----------
     curves : sequence of ComfortCurve
         One curve per track; speeds drawn in km/h, accelerations in m/s^2.
-    stem : pathlib.Path
-        Path of the figure without its suffix.
-    title : str, optional
-        Figure title.
+    stem, title
+        As for :func:`railhunt.io.figures.finish`.
     critical_speed : float, optional
         Linear critical speed marked by a vertical line, m/s.
 
     Returns
     -------
     list of pathlib.Path
-        The files written, ``stem``.png and ``stem``.svg.
+        Wz above, accelerations below (``stem``.png, ``stem``.svg).
     """
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
     for c in curves:
@@ -77,6 +71,4 @@ def plot_comfort_speed(curves, stem: Path, title: str = "", critical_speed: floa
     ax1.set_ylabel("Wz (Sperling, lateral)")
     ax2.set_ylabel("floor lateral acceleration (m/s²)")
     ax2.set_xlabel("speed (km/h)")
-    ax1.set_title(title or "ride comfort against speed", fontsize=9)
-    fig.tight_layout()
-    return save(fig, stem)
+    return finish(fig, stem, title or "ride comfort against speed", ax1, grid=False, fontsize=9)

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from railhunt.io.plots import plt, save
+from railhunt.io.figures import finish, plt
 
 __all__ = ["plot_profiles", "plot_contact", "plot_conicity", "plot_quasilinear"]
 
@@ -18,15 +18,13 @@ def plot_profiles(track, stem: Path, title: str = "") -> list[Path]:
     ----------
     track : railhunt.contact.track.Track
         The wheel and rail profiles placed in the track frame (SI; drawn in mm).
-    stem : pathlib.Path
-        Path of the figure without its suffix.
-    title : str, optional
-        Figure title.
+    stem, title
+        As for :func:`railhunt.io.figures.finish`.
 
     Returns
     -------
     list of pathlib.Path
-        The files written, ``stem``.png and ``stem``.svg.
+        The drawing of both profiles together, as ``stem``.png and ``stem``.svg at once.
     """
     fig, ax = plt.subplots(figsize=(7, 4))
     w = track.wheel_left
@@ -34,13 +32,9 @@ def plot_profiles(track, stem: Path, title: str = "") -> list[Path]:
     y = (track.offset_left + w.y) * 1e3
     ax.plot(y, -w.z * 1e3, "C0", lw=1.2, label=f"wheel {w.name} (radius increase drawn downward)")
     ax.plot(*(np.array(track.gauge_point) * 1e3), "C3o", ms=4, label="gauge point (14 mm below top)")
-    ax.set_xlabel("y in the track frame (mm)")
-    ax.set_ylabel("z (mm)")
     ax.set_aspect("equal")
-    ax.legend(fontsize=8)
-    ax.set_title(title or "profiles", fontsize=10)
-    fig.tight_layout()
-    return save(fig, stem)
+    labels = {"xlabel": "y in the track frame (mm)", "ylabel": "z (mm)"}
+    return finish(fig, stem, title or "profiles", ax, **labels, grid=False, legend=8)
 
 
 def plot_contact(table, stem: Path, title: str = "") -> list[Path]:
@@ -50,15 +44,13 @@ def plot_contact(table, stem: Path, title: str = "") -> list[Path]:
     ----------
     table : ContactTable
         Contact geometry against lateral displacement (SI; drawn in mm, deg and mrad).
-    stem : pathlib.Path
-        Path of the figure without its suffix.
-    title : str, optional
-        Figure title.
+    stem, title
+        As for :func:`railhunt.io.figures.finish`.
 
     Returns
     -------
     list of pathlib.Path
-        The files written, ``stem``.png and ``stem``.svg.
+        Four panels against y (``stem``.png and ``stem``.svg).
     """
     y = table.y * 1e3
     fig, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)
@@ -81,9 +73,7 @@ def plot_contact(table, stem: Path, title: str = "") -> list[Path]:
         ax.set_xlabel("lateral displacement y (mm)")
     for ax in axes.flat:
         ax.grid(alpha=0.3)
-    fig.suptitle(title or "contact geometry (shaded: two-point contact or contact jump)", fontsize=10)
-    fig.tight_layout()
-    return save(fig, stem)
+    return finish(fig, stem, title or "contact geometry (shaded: two-point contact or contact jump)")
 
 
 def plot_conicity(curves, stem: Path, title: str = "", reference=None) -> list[Path]:
@@ -93,30 +83,23 @@ def plot_conicity(curves, stem: Path, title: str = "", reference=None) -> list[P
     ----------
     curves : ConicityCurve or sequence of ConicityCurve
         Equivalent conicity against amplitude (m; drawn in mm).
-    stem : pathlib.Path
-        Path of the figure without its suffix.
-    title : str, optional
-        Figure title.
+    stem, title
+        As for :func:`railhunt.io.figures.finish`.
     reference : tuple of (array_like, array_like), optional
         Reference amplitudes (m) and conicities drawn as dots.
 
     Returns
     -------
     list of pathlib.Path
-        The files written, ``stem``.png and ``stem``.svg.
+        ``stem``.png and ``stem``.svg, the conicity curves.
     """
     fig, ax = plt.subplots(figsize=(7, 4))
     for c in curves if isinstance(curves, list | tuple) else [curves]:
         ax.plot(c.amplitude * 1e3, c.conicity, "-", label=c.method)
     if reference is not None:
         ax.plot(np.asarray(reference[0]) * 1e3, reference[1], "k.", ms=4, label="reference")
-    ax.set_xlabel("amplitude y_hat (mm)")
-    ax.set_ylabel("equivalent conicity tan(gamma_e)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(title or "equivalent conicity (EN 15302)", fontsize=10)
-    fig.tight_layout()
-    return save(fig, stem)
+    labels = {"xlabel": "amplitude y_hat (mm)", "ylabel": "equivalent conicity tan(gamma_e)"}
+    return finish(fig, stem, title or "equivalent conicity (EN 15302)", ax, **labels, legend=8)
 
 
 def plot_quasilinear(result, stem: Path, title: str = "") -> list[Path]:
@@ -126,24 +109,18 @@ def plot_quasilinear(result, stem: Path, title: str = "") -> list[Path]:
     ----------
     result : QuasiLinearResult
         Critical speed (m/s; drawn in km/h) and conicity against amplitude (m; drawn in mm).
-    stem : pathlib.Path
-        Path of the figure without its suffix.
-    title : str, optional
-        Figure title.
+    stem, title
+        As for :func:`railhunt.io.figures.finish`.
 
     Returns
     -------
     list of pathlib.Path
-        The files written, ``stem``.png and ``stem``.svg.
+        Speed on the left axis, conicity on the right: ``stem``.png and ``stem``.svg.
     """
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.plot(result.amplitude * 1e3, result.critical_speed * 3.6, "k.-")
-    ax.set_xlabel("amplitude y_hat (mm)")
-    ax.set_ylabel("linear critical speed (km/h)")
-    ax.grid(alpha=0.3)
     ax2 = ax.twinx()
     ax2.plot(result.amplitude * 1e3, result.conicity, "C0--")
     ax2.set_ylabel("tan(gamma_e)", color="C0")
-    ax.set_title(title or f"{result.model}: quasi-linear critical speed", fontsize=10)
-    fig.tight_layout()
-    return save(fig, stem)
+    labels = {"xlabel": "amplitude y_hat (mm)", "ylabel": "linear critical speed (km/h)"}
+    return finish(fig, stem, title or f"{result.model}: quasi-linear critical speed", ax, **labels)
