@@ -38,19 +38,20 @@ GROUP_ORDER = ("stability", "response", "comfort", "contact", "nonlinear", "stud
 
 
 def command_groups() -> list:
-    """The modules of :mod:`railhunt.commands` that register subcommands, in :data:`GROUP_ORDER`.
+    """The modules of :mod:`railhunt.commands` that define subcommands, in :data:`GROUP_ORDER`.
 
     Returns
     -------
     list of module
-        Each has ``register(subparsers)``; a new module in ``commands/`` is picked up without editing this file.
+        Each has ``COMMANDS``, a tuple of :class:`~railhunt.commands.command.Command`; a new module in
+        ``commands/`` is picked up without editing this file.
     """
     names = sorted(
-        (m.name for m in pkgutil.iter_modules(railhunt.commands.__path__) if m.name != "common"),
+        (m.name for m in pkgutil.iter_modules(railhunt.commands.__path__) if m.name not in ("common", "command")),
         key=lambda n: (GROUP_ORDER.index(n) if n in GROUP_ORDER else len(GROUP_ORDER), n),
     )
     modules = [importlib.import_module(f"railhunt.commands.{n}") for n in names]
-    return [m for m in modules if hasattr(m, "register")]
+    return [m for m in modules if hasattr(m, "COMMANDS")]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -66,7 +67,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for group in command_groups():
-        group.register(sub)
+        for command in group.COMMANDS:
+            command.add_to(sub)
     return parser
 
 

@@ -1,1 +1,1 @@
-"""The subcommands of ``railhunt``, one module per group; each has ``register(sub)``."""
+"""The subcommands of ``railhunt``, one module per group; each lists them in ``COMMANDS`` (see :mod:`.command`)."""

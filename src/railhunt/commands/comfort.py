@@ -7,13 +7,15 @@ import math
 import sys
 from typing import TYPE_CHECKING
 
-from railhunt.commands.common import add_model_options, model_and_parameters, quantity, speed
+from railhunt.commands.command import Command
+from railhunt.commands.common import model_and_parameters, quantity, speed
+from railhunt.commands.response import add_band_option
 from railhunt.errors import RailhuntError
 
 if TYPE_CHECKING:
     import numpy as np
 
-__all__ = ["register", "speed_range"]
+__all__ = ["COMMANDS", "speed_range"]
 
 
 def speed_range(text: str) -> np.ndarray:
@@ -22,7 +24,7 @@ def speed_range(text: str) -> np.ndarray:
     Parameters
     ----------
     text : str
-        The option's text.
+        The value of ``--speeds``, e.g. ``10:30:0.5``.
 
     Returns
     -------
@@ -52,6 +54,7 @@ def _dumps(data) -> str:
 
 
 def _cmd_frf(args) -> int:
+    """frequency response from the track alignment (wheelbase filter included)"""
     import numpy as np
 
     from railhunt.response.frf import frequency_grid, frequency_response, output_set, refined_peaks
@@ -108,6 +111,7 @@ def _frf_dict(result, peaks) -> dict:
 
 
 def _cmd_comfort(args) -> int:
+    """ride comfort: EN 12299 C_Cy and Sperling's Wz, of a signal or on track"""
     from railhunt.comfort import comfort_at, comfort_vs_speed, read_signal, signal_comfort
 
     if args.signal:
@@ -193,16 +197,7 @@ def _simulated_check(model, params, args, spectrum, point: str) -> dict:
     return {"duration_s": args.check, "seed": args.seed, "periodic_track": True, **ind.to_dict()}
 
 
-def register(sub) -> None:
-    """Add this module's subcommands to the parser.
-
-    Parameters
-    ----------
-    sub : argparse._SubParsersAction
-        The subparsers of the ``railhunt`` parser (``add_subparsers()``).
-    """
-    p = sub.add_parser("frf", help="frequency response from the track alignment (wheelbase filter included)")
-    add_model_options(p)
+def _frf_options(p) -> None:
     p.add_argument("--speed", type=speed, required=True, help="speed, m/s or with unit")
     p.add_argument(
         "--outputs",
@@ -215,26 +210,17 @@ def register(sub) -> None:
     p.add_argument("--fmin", type=quantity("Hz", "fmin"), default=0.1, help="lowest frequency (0.1 Hz)")
     p.add_argument("--fmax", type=quantity("Hz", "fmax"), default=20.0, help="highest frequency (20 Hz)")
     p.add_argument("--n", type=int, default=1000, help="number of log-spaced frequencies (1000)")
-    p.add_argument("--out", help="write frf.csv, frf.json and frf.png/.svg into this folder")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
-    p.set_defaults(func=_cmd_frf)
+    p.add_argument("--out", metavar="DIR", help="write frf.csv, frf.json and frf.png/.svg into DIR")
 
-    p = sub.add_parser("comfort", help="ride comfort: EN 12299 C_Cy and Sperling's Wz, of a signal or on track")
-    add_model_options(p)
+
+def _comfort_options(p) -> None:
     p.add_argument(
         "--signal", metavar="FILE.csv", help="a measured lateral acceleration: CSV with header t,a (s, m/s^2)"
     )
     p.add_argument("--speed", type=speed, default=None, help="speed, m/s or with unit")
     p.add_argument("--speeds", metavar="START:STOP:STEP", help="a range of speeds, STOP included")
     p.add_argument("--track", default="erri-low", help="erri-low | erri-high | fra-1..fra-6 | PSD FILE.csv (erri-low)")
-    p.add_argument(
-        "--band",
-        type=quantity("m", "band"),
-        nargs=2,
-        default=[3.0, 80.0],
-        metavar=("LMIN", "LMAX"),
-        help="wavelength band of the track spectrum, m (3 80)",
-    )
+    add_band_option(p, "the track spectrum")
     p.add_argument(
         "--weighting",
         choices=("filter", "fft"),
@@ -249,6 +235,10 @@ def register(sub) -> None:
         help="with --speed: also simulate DURATION s on a periodic random track of the spectrum and report its indices",
     )
     p.add_argument("--seed", type=int, default=0, help="random phases of --check (0)")
-    p.add_argument("--out", help="with --speeds: write comfort.json and comfort_speed.png/.svg into this folder")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
-    p.set_defaults(func=_cmd_comfort)
+    p.add_argument("--out", metavar="DIR", help="with --speeds: write comfort.json and comfort_speed.png/.svg into DIR")
+
+
+COMMANDS = (
+    Command("frf", _cmd_frf, _frf_options, json="print the result as JSON"),
+    Command("comfort", _cmd_comfort, _comfort_options, json="print the result as JSON"),
+)

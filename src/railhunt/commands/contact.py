@@ -7,13 +7,14 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from railhunt.commands.common import quantity
+from railhunt.commands.command import Command
+from railhunt.commands.common import quantity, speed
 from railhunt.errors import RailhuntError
 
 if TYPE_CHECKING:
     import numpy as np
 
-__all__ = ["register", "parse_range", "add_contact_options", "apply_contact"]
+__all__ = ["COMMANDS", "parse_range", "add_contact_options", "apply_contact"]
 
 length = quantity("m", "length")
 
@@ -97,6 +98,7 @@ def _table(args, wheel: str, rail: str, radius: float):
 
 
 def _cmd_contact(args) -> int:
+    """rigid wheel-rail contact geometry against lateral displacement"""
     import numpy as np
 
     from railhunt.contact.geometry import FIELDS
@@ -144,6 +146,7 @@ def _cmd_contact(args) -> int:
 
 
 def _cmd_conicity(args) -> int:
+    """equivalent conicity against amplitude (EN 15302)"""
     from railhunt.contact.conicity import equivalent_conicity, read_delta_r
 
     if args.delta_r and args.wheel:
@@ -235,6 +238,7 @@ def apply_contact(args, model, params):
 
 
 def _cmd_quasilinear(args) -> int:
+    """linear critical speed with the contact linearised at each amplitude"""
     from railhunt.commands.common import model_and_parameters
     from railhunt.studies.quasilinear import critical_speed_vs_amplitude
 
@@ -277,38 +281,30 @@ def _cmd_quasilinear(args) -> int:
     return 0
 
 
-def register(sub) -> None:
-    """Add ``contact``, ``conicity`` and ``quasi-linear`` to the parser.
-
-    Parameters
-    ----------
-    sub : argparse._SubParsersAction
-        The subparsers of the ``railhunt`` parser (``add_subparsers()``).
-    """
-    p = sub.add_parser("contact", help="rigid wheel-rail contact geometry against lateral displacement")
+def _contact_command_options(p) -> None:
     _add_pair(p, wheel_required=True)
-    p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--out", metavar="DIR", help="write contact.csv, contact.json and figures into DIR")
-    p.set_defaults(func=_cmd_contact)
 
-    p = sub.add_parser("conicity", help="equivalent conicity against amplitude (EN 15302)")
+
+def _conicity_options(p) -> None:
     p.add_argument("--delta-r", metavar="FILE.csv", help="a Delta r table, header y,delta_r (m)")
     _add_pair(p, wheel_required=False)
     p.add_argument("--amplitudes", default="1mm:6mm:0.5mm", help="START:STOP:STEP, STOP included (1mm:6mm:0.5mm)")
     p.add_argument("--method", choices=("integration", "regression"), default="integration")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--out", metavar="DIR", help="write conicity.csv, conicity.json and a figure into DIR")
-    p.set_defaults(func=_cmd_conicity)
 
-    from railhunt.commands.common import add_model_options, speed
 
-    p = sub.add_parser("quasi-linear", help="linear critical speed with the contact linearised at each amplitude")
-    add_model_options(p)
+def _quasilinear_options(p) -> None:
     add_contact_options(p)
     p.set_defaults(contact="S1002/60E1")
     p.add_argument("--amplitudes", default="1mm:8mm:0.5mm", help="START:STOP:STEP, STOP included (1mm:8mm:0.5mm)")
     p.add_argument("--vmin", type=speed, default=1.0, help="lowest speed (default 1 m/s)")
     p.add_argument("--vmax", type=speed, default=150.0, help="highest speed (default 150 m/s)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--out", metavar="DIR", help="write quasilinear.csv, .json and a figure into DIR")
-    p.set_defaults(func=_cmd_quasilinear)
+
+
+COMMANDS = (
+    Command("contact", _cmd_contact, _contact_command_options, model=False),
+    Command("conicity", _cmd_conicity, _conicity_options, model=False),
+    Command("quasi-linear", _cmd_quasilinear, _quasilinear_options),
+)

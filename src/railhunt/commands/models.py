@@ -6,20 +6,15 @@ import json
 import sys
 from pathlib import Path
 
-from railhunt.commands.common import (
-    add_allow_edited,
-    add_model_options,
-    derivation,
-    load,
-    model_and_parameters,
-    print_json,
-)
+from railhunt.commands.command import Command
+from railhunt.commands.common import add_allow_edited, derivation, load, model_and_parameters, print_json
 from railhunt.errors import RailhuntError
 
-__all__ = ["register"]
+__all__ = ["COMMANDS"]
 
 
 def _cmd_equations(args) -> int:
+    """the derived equations of motion"""
     model = load(args.model, args.allow_edited)
     if args.format == "latex":
         sys.stdout.write(model.latex())
@@ -30,6 +25,7 @@ def _cmd_equations(args) -> int:
 
 
 def _cmd_parameters(args) -> int:
+    """the parameter values in use, with units and sources"""
     model, params = model_and_parameters(args)
     if args.json:
         print_json({"model": model.name, "parameters": dict(params), "sources": dict(params.sources)}, indent=2)
@@ -40,6 +36,7 @@ def _cmd_parameters(args) -> int:
 
 
 def _cmd_derive(args) -> int:
+    """generate the NumPy module and LaTeX of a model file (needs SymPy)"""
     generate = derivation()
     from derivation.spec import ModelError
 
@@ -74,6 +71,7 @@ def _eom_of(ref: str):
 
 
 def _cmd_diff(args) -> int:
+    """the matrix entries by which two models differ, symbolically (needs SymPy)"""
     a, b = _eom_of(args.model_a), _eom_of(args.model_b)
     from derivation.compare import matrix_differences
 
@@ -115,32 +113,25 @@ def _cmd_diff(args) -> int:
     return 0
 
 
-def register(sub) -> None:
-    """Add this module's subcommands to the parser.
-
-    Parameters
-    ----------
-    sub : argparse._SubParsersAction
-        The subparsers of the ``railhunt`` parser (``add_subparsers()``).
-    """
-    p = sub.add_parser("equations", help="the derived equations of motion")
+def _equations_options(p) -> None:
     p.add_argument("--model", default="coach17", help="model name or path of a generated module")
     p.add_argument("--format", choices=("latex", "text"), default="text")
     add_allow_edited(p)
-    p.set_defaults(func=_cmd_equations)
 
-    p = sub.add_parser("parameters", help="the parameter values in use, with units and sources")
-    add_model_options(p)
-    p.add_argument("--json", action="store_true")
-    p.set_defaults(func=_cmd_parameters)
 
-    p = sub.add_parser("derive", help="generate the NumPy module and LaTeX of a model file (needs SymPy)")
+def _derive_options(p) -> None:
     p.add_argument("model_file", help="a model description: a Python file with build() -> Model")
     p.add_argument("--out", help="output folder (default: beside the model file)")
-    p.set_defaults(func=_cmd_derive)
 
-    p = sub.add_parser("diff", help="the matrix entries by which two models differ, symbolically (needs SymPy)")
+
+def _diff_options(p) -> None:
     p.add_argument("model_a", help="shipped model name, model file, or generated module")
-    p.add_argument("model_b")
-    p.add_argument("--json", action="store_true")
-    p.set_defaults(func=_cmd_diff)
+    p.add_argument("model_b", help="the other model: its entries minus model_a's are shown")
+
+
+COMMANDS = (
+    Command("equations", _cmd_equations, _equations_options, model=False, json=None),
+    Command("parameters", _cmd_parameters),
+    Command("derive", _cmd_derive, _derive_options, model=False, json=None),
+    Command("diff", _cmd_diff, _diff_options, model=False),
+)

@@ -5,10 +5,12 @@ from __future__ import annotations
 import json
 import sys
 
-from railhunt.commands.common import add_model_options, finite, model_and_parameters, quantity, speed
-from railhunt.errors import RailhuntError, suggest
+from railhunt.commands.command import Command
+from railhunt.commands.common import finite, model_and_parameters, quantity, speed
+from railhunt.commands.response import add_track_options, coordinate_values, track_from_options
+from railhunt.errors import RailhuntError
 
-__all__ = ["register"]
+__all__ = ["COMMANDS"]
 
 
 def _vehicle(args, model, params):
@@ -55,42 +57,19 @@ def _vehicle(args, model, params):
     )
 
 
-def _disturbance(args, model) -> dict:
-    from railhunt.model.parameters import parse_assignment
-    from railhunt.model.units import parse_quantity
-
-    out = {}
-    for text in args.disturb:
-        name, value = parse_assignment(text)
-        if name not in model.coordinates:
-            raise RailhuntError(f"--disturb: unknown coordinate {name!r}{suggest(name, model.coordinates)}")
-        k = model.coordinates.index(name)
-        out[name] = parse_quantity(value, model.coordinate_units[k], name)
-    return out
-
-
 def _cmd_simulate(args) -> int:
+    """nonlinear time response"""
     import numpy as np
 
     from railhunt.io.writers import write_response
     from railhunt.nonlinear.simulate import simulate
-    from railhunt.response.track import FlatTrack, make_track
+    from railhunt.response.track import FlatTrack
 
     model, params = model_and_parameters(args)
     veh = _vehicle(args, model, params)
     span = float(np.ptp(veh.positions)) if veh.positions.size else 0.0
-    if args.track == "none":
-        track = FlatTrack()
-    else:
-        track = make_track(
-            args.track,
-            length=args.speed * args.duration + span + 1.0,
-            amplitude=args.amplitude,
-            wavelength=args.wavelength,
-            seed=args.seed,
-            band=tuple(args.band),
-        )
-    disturb = _disturbance(args, model)
+    track = FlatTrack() if args.track == "none" else track_from_options(args, span)
+    disturb = coordinate_values(args.disturb, model, "--disturb")
     response = simulate(
         veh, args.speed, track, args.duration, args.dt, disturb=disturb, method=args.method, rtol=args.rtol
     )
@@ -123,12 +102,13 @@ def _cmd_simulate(args) -> int:
 
 
 def _cmd_critical(args) -> int:
+    """nonlinear critical speed: ramp or continuation of limit cycles"""
     from railhunt.io.nonlinear import write_critical
     from railhunt.nonlinear.critical import continuation, ramp
 
     model, params = model_and_parameters(args)
     veh = _vehicle(args, model, params)
-    disturb = _disturbance(args, model) or None
+    disturb = coordinate_values(args.disturb, model, "--disturb") or None
     if args.method == "ramp":
         result = ramp(veh, args.vmax, args.vmin, rate=args.rate, disturbance=disturb, method=args.integrator)
     else:
@@ -155,8 +135,10 @@ def _cmd_critical(args) -> int:
     return 0
 
 
+_JSON = "print the result as JSON"
+
+
 def _contact_options(p) -> None:
-    add_model_options(p)
     p.add_argument("--contact", default="conical", help="conical | WHEEL/RAIL, e.g. S1002/60E1 (conical)")
     p.add_argument("--inclination", default="1/40", help="rail inclination with --contact WHEEL/RAIL (1/40)")
     p.add_argument("--gauge", type=quantity("m", "gauge"), default=1.435, help="track gauge (1.435 m)")
@@ -173,35 +155,18 @@ def _contact_options(p) -> None:
     p.add_argument("--flange-clearance", type=quantity("m", "flange-clearance"), default=9.1e-3)
     p.add_argument("--disturb", action="append", default=[], metavar="DOF=VALUE", help="initial displacement")
     p.add_argument("--no-figures", action="store_true", help="write no figures")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
 
 
-def register(sub) -> None:
-    """Add ``railhunt nonlinear simulate`` and ``railhunt nonlinear critical-speed``.
-
-    Parameters
-    ----------
-    sub : argparse._SubParsersAction
-        The subparsers of the ``railhunt`` parser (``add_subparsers()``).
-    """
-    group = sub.add_parser("nonlinear", help="nonlinear hunting: creep saturation, flange, limit cycles")
-    nsub = group.add_subparsers(dest="nonlinear_command", required=True, metavar="SUBCOMMAND")
-    p = nsub.add_parser("simulate", help="nonlinear time response")
+def _simulate_options(p) -> None:
     _contact_options(p)
-    p.add_argument("--speed", type=speed, required=True, help="speed, m/s or with unit")
-    p.add_argument("--track", default="none", help="none | sine | erri-low | erri-high | fra-1..fra-6 | FILE.csv")
-    p.add_argument("--amplitude", type=quantity("m", "amplitude"), default=0.005, help="sine amplitude (5 mm)")
-    p.add_argument("--wavelength", type=quantity("m", "wavelength"), default=20.0, help="sine wavelength (20 m)")
-    p.add_argument("--band", type=quantity("m", "band"), nargs=2, default=[3.0, 80.0], metavar=("LMIN", "LMAX"))
-    p.add_argument("--seed", type=int, default=0, help="random track seed (0)")
-    p.add_argument("--duration", type=quantity("s", "duration"), default=10.0, help="duration (10 s)")
-    p.add_argument("--dt", type=quantity("s", "dt"), default=1e-3, help="output step (1 ms)")
+    add_track_options(p, "none")
     p.add_argument("--method", default="LSODA", help="solve_ivp method: LSODA, RK45, DOP853, Radau, BDF (LSODA)")
     p.add_argument("--rtol", type=float, default=1e-6, help="relative tolerance (1e-6)")
     p.add_argument("--assess", action="store_true", help="EN 14363 instability criteria of the run")
     p.add_argument("--out", default="out/nonlinear", help="output folder (out/nonlinear)")
-    p.set_defaults(func=_cmd_simulate)
-    p = nsub.add_parser("critical-speed", help="nonlinear critical speed: ramp or continuation of limit cycles")
+
+
+def _critical_options(p) -> None:
     _contact_options(p)
     p.add_argument("--method", choices=("ramp", "continuation"), default="continuation")
     p.add_argument("--vmin", type=speed, default=10.0, help="lowest speed (10 m/s)")
@@ -214,5 +179,16 @@ def register(sub) -> None:
         help="ramp deceleration (0.5 m/s^2; it lags the fold, slower is more accurate)",
     )
     p.add_argument("--integrator", default="LSODA", help="solve_ivp method (LSODA)")
-    p.add_argument("--out", default=None, help="output folder for critical.json, branches.csv and the figure")
-    p.set_defaults(func=_cmd_critical)
+    p.add_argument("--out", metavar="DIR", help="write critical.json, branches.csv and the figure into DIR")
+
+
+COMMANDS = (
+    Command(
+        "nonlinear",
+        help="nonlinear hunting: creep saturation, flange, limit cycles",
+        subcommands=(
+            Command("simulate", _cmd_simulate, _simulate_options, json=_JSON),
+            Command("critical-speed", _cmd_critical, _critical_options, json=_JSON),
+        ),
+    ),
+)

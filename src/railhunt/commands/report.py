@@ -4,13 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from railhunt.commands.common import (
-    add_model_options,
-    add_output_options,
-    model_and_parameters,
-)
+from railhunt.commands.command import Command
+from railhunt.commands.common import model_and_parameters
 
-__all__ = ["register"]
+__all__ = ["COMMANDS"]
 
 
 def _rebuild_argv(args) -> list[str]:
@@ -27,6 +24,7 @@ def _rebuild_argv(args) -> list[str]:
 
 
 def _cmd_report(args) -> int:
+    """the reproduction report: every claim of the paper beside the model"""
     from railhunt.reproduction.report import build_report, command_line
 
     model, params = model_and_parameters(args)
@@ -41,16 +39,12 @@ def _cmd_report(args) -> int:
     return 0
 
 
-def register(sub) -> None:
-    """Add this module's subcommands to the parser.
-
-    Parameters
-    ----------
-    sub : argparse._SubParsersAction
-        The subparsers of the ``railhunt`` parser (``add_subparsers()``).
-    """
-    p = sub.add_parser("report", help="the reproduction report: every claim of the paper beside the model")
-    add_model_options(p)
-    add_output_options(p, "out/report")
-    p.add_argument("--quick", action="store_true", help="coarser grids and shorter runs (for tests)")
-    p.set_defaults(func=_cmd_report)
+COMMANDS = (
+    Command(
+        "report",
+        _cmd_report,
+        lambda p: p.add_argument("--quick", action="store_true", help="coarser grids and shorter runs (for tests)"),
+        out="out/report",
+        json=None,
+    ),
+)

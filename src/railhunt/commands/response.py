@@ -5,50 +5,27 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from railhunt.commands.common import (
-    add_model_options,
-    add_output_options,
-    finite,
-    model_and_parameters,
-    print_json,
-    quantity,
-    seed,
-    speed,
-)
+from railhunt.commands.command import Command
+from railhunt.commands.common import finite, model_and_parameters, print_json, quantity, seed, speed
 from railhunt.errors import RailhuntError
 
-__all__ = ["register"]
+__all__ = ["COMMANDS", "add_track_options", "add_band_option", "track_from_options", "coordinate_values"]
 
 
 def _cmd_simulate(args) -> int:
+    """time response to track irregularities (Figs 5-15)"""
     import numpy as np
 
     from railhunt.io.writers import write_response
-    from railhunt.model.parameters import parse_assignment
-    from railhunt.model.units import parse_quantity
     from railhunt.response.timeresp import simulate
-    from railhunt.response.track import make_track
 
     model, params = model_and_parameters(args)
     positions = model.module.input_positions(params)
     span = float(positions.max() - positions.min()) if positions.size else 0.0
-    track = make_track(
-        args.track,
-        length=args.speed * args.duration + span + 1.0,
-        amplitude=args.amplitude,
-        wavelength=args.wavelength,
-        seed=args.seed,
-        band=tuple(args.band),
-    )
+    track = track_from_options(args, span)
     x0 = np.zeros(2 * len(model.coordinates) + len(getattr(model, "first_order", ())))
-    for text in args.initial:
-        name, value = parse_assignment(text)
-        if name not in model.coordinates:
-            from railhunt.errors import suggest
-
-            raise RailhuntError(f"--initial: unknown coordinate {name!r}{suggest(name, model.coordinates)}")
-        k = model.coordinates.index(name)
-        x0[k] = parse_quantity(value, model.coordinate_units[k], name)
+    for name, value in coordinate_values(args.initial, model, "--initial").items():
+        x0[model.coordinates.index(name)] = value
     options = {"x0": x0, "scipy_method": args.scipy_method, "floor_depth": args.floor_depth}
     if args.method == "scipy" and args.max_step:
         options["max_step"] = args.max_step
@@ -112,31 +89,107 @@ def _near_critical(model, params, track, args, options) -> list:
     return [Path(args.out) / n for n in names]
 
 
-def register(sub) -> None:
-    """Add this module's subcommands to the parser.
+def coordinate_values(texts, model, option: str) -> dict:
+    """Values of coordinates from ``DOF=VALUE`` texts, each in the coordinate's unit or with one.
 
     Parameters
     ----------
-    sub : argparse._SubParsersAction
-        The subparsers of the ``railhunt`` parser (``add_subparsers()``).
+    texts : list of str
+        The option's values, e.g. ``["y1=3mm", "psi1=1mrad"]``.
+    model : Model
+        The model whose coordinates are named.
+    option : str
+        The option's name in error messages (``"--initial"``).
+
+    Returns
+    -------
+    dict
+        ``{coordinate: value}`` in SI, in the order given.
     """
-    p = sub.add_parser("simulate", help="time response to track irregularities (Figs 5-15)")
-    add_model_options(p)
-    p.add_argument("--speed", type=speed, required=True, help="speed, m/s or with unit")
-    p.add_argument("--track", default="sine", help="none | sine | erri-low | erri-high | fra-1..fra-6 | FILE.csv")
-    p.add_argument("--amplitude", type=quantity("m", "amplitude"), default=0.005, help="sine amplitude eta0 (5 mm)")
-    p.add_argument("--wavelength", type=quantity("m", "wavelength"), default=20.0, help="sine wavelength L (20 m)")
+    from railhunt.errors import suggest
+    from railhunt.model.parameters import parse_assignment
+    from railhunt.model.units import parse_quantity
+
+    out = {}
+    for text in texts:
+        name, value = parse_assignment(text)
+        if name not in model.coordinates:
+            raise RailhuntError(f"{option}: unknown coordinate {name!r}{suggest(name, model.coordinates)}")
+        out[name] = parse_quantity(value, model.coordinate_units[model.coordinates.index(name)], name)
+    return out
+
+
+def add_band_option(p, what: str) -> None:
+    """``--band LMIN LMAX``, the band of wavelengths (3 to 80 m unless given) of a random track or spectrum.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The subcommand's parser.
+    what : str
+        What the band limits, in the help (``"random track"``).
+    """
     p.add_argument(
         "--band",
         type=quantity("m", "band"),
         nargs=2,
         default=[3.0, 80.0],
         metavar=("LMIN", "LMAX"),
-        help="wavelength band of random track, m (3 80)",
+        help=f"wavelength band of {what}, m (3 80)",
     )
+
+
+def track_from_options(args, span: float):
+    """The track the options of :func:`add_track_options` describe, long enough for the whole run.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments with ``track``, ``speed``, ``duration``, ``amplitude``, ``wavelength``, ``seed``, ``band``.
+    span : float
+        Distance between the first and the last wheelset, m: the track is that much longer than the run.
+
+    Returns
+    -------
+    railhunt.response.track.Track
+        As :func:`railhunt.response.track.make_track` makes it.
+    """
+    from railhunt.response.track import make_track
+
+    return make_track(
+        args.track,
+        length=args.speed * args.duration + span + 1.0,
+        amplitude=args.amplitude,
+        wavelength=args.wavelength,
+        seed=args.seed,
+        band=tuple(args.band),
+    )
+
+
+def add_track_options(p, track: str) -> None:
+    """``--speed``, the track (``--track``, ``--amplitude``, ``--wavelength``, ``--band``, ``--seed``), the run's span.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The parser of a simulation command (``simulate``, ``nonlinear simulate``).
+    track : str
+        The default of ``--track``.
+    """
+    p.add_argument("--speed", type=speed, required=True, help="speed, m/s or with unit")
+    p.add_argument(
+        "--track", default=track, help=f"none | sine | erri-low | erri-high | fra-1..fra-6 | FILE.csv ({track})"
+    )
+    p.add_argument("--amplitude", type=quantity("m", "amplitude"), default=0.005, help="sine amplitude eta0 (5 mm)")
+    p.add_argument("--wavelength", type=quantity("m", "wavelength"), default=20.0, help="sine wavelength L (20 m)")
+    add_band_option(p, "random track")
     p.add_argument("--seed", type=seed, default=0, help="random track seed (0)")
     p.add_argument("--duration", type=quantity("s", "duration"), default=10.0, help="duration, s (10)")
     p.add_argument("--dt", type=quantity("s", "dt"), default=1e-3, help="output step, s (0.001)")
+
+
+def _simulate_options(p) -> None:
+    add_track_options(p, "sine")
     p.add_argument("--method", choices=("exact", "rk4", "scipy"), default="exact")
     p.add_argument("--scipy-method", default="RK45", help="solve_ivp method with --method scipy (RK45)")
     p.add_argument("--max-step", type=quantity("s", "max-step"), default=None, help="solve_ivp max_step, s")
@@ -152,6 +205,8 @@ def register(sub) -> None:
     )
     p.add_argument("--no-figures", action="store_true", help="write no figures")
     p.add_argument("--compress", action="store_true", help="write response.npz compressed (smaller, slower)")
-    add_output_options(p, "out/simulate")
-    p.add_argument("--json", action="store_true", help="print the summary as JSON")
-    p.set_defaults(func=_cmd_simulate)
+
+
+COMMANDS = (
+    Command("simulate", _cmd_simulate, _simulate_options, out="out/simulate", json="print the summary as JSON"),
+)

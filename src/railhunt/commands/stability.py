@@ -5,22 +5,15 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from railhunt.commands.common import (
-    CRITICAL_SPEED_METHODS,
-    add_model_options,
-    add_output_options,
-    count,
-    finite,
-    model_and_parameters,
-    print_json,
-    speed,
-)
+from railhunt.commands.command import Command
+from railhunt.commands.common import CRITICAL_SPEED_METHODS, count, finite, model_and_parameters, print_json, speed
 from railhunt.commands.contact import add_contact_options, apply_contact
 
-__all__ = ["register"]
+__all__ = ["COMMANDS"]
 
 
 def _cmd_critical_speed(args) -> int:
+    """linear critical speed and critical mode"""
     from railhunt.reproduction import paper
     from railhunt.stability.critical import critical_speed
 
@@ -103,6 +96,7 @@ def _cmd_critical_speed(args) -> int:
 
 
 def _cmd_modes(args) -> int:
+    """all eigenvalues at one speed"""
     from railhunt.stability.modes import modes
 
     model, params = model_and_parameters(args)
@@ -131,6 +125,7 @@ def _cmd_modes(args) -> int:
 
 
 def _cmd_locus(args) -> int:
+    """root locus over speed, modes tracked by eigenvector"""
     from railhunt.io.output import output_folder, write_json
     from railhunt.io.plots import plot_root_locus
     from railhunt.stability.rootlocus import root_locus
@@ -157,6 +152,7 @@ def _cmd_locus(args) -> int:
 
 
 def _cmd_sensitivity(args) -> int:
+    """elasticity of the critical speed to every parameter"""
     from railhunt.stability.sensitivity import sensitivities
 
     model, params = model_and_parameters(args)
@@ -171,16 +167,7 @@ def _cmd_sensitivity(args) -> int:
     return 0
 
 
-def register(sub) -> None:
-    """Add this module's subcommands to the parser.
-
-    Parameters
-    ----------
-    sub : argparse._SubParsersAction
-        The subparsers of the ``railhunt`` parser (``add_subparsers()``).
-    """
-    p = sub.add_parser("critical-speed", help="linear critical speed and critical mode")
-    add_model_options(p)
+def _critical_speed_options(p) -> None:
     add_contact_options(p)
     p.add_argument("--vmin", type=speed, default=1.0, help="lowest speed, m/s or with unit (default 1)")
     p.add_argument("--vmax", type=speed, default=150.0, help="highest speed, m/s or with unit (default 150)")
@@ -193,25 +180,21 @@ def register(sub) -> None:
     )
     p.add_argument("--step", type=speed, default=0.5, help="sweep step before refinement, m/s (default 0.5)")
     p.add_argument("--tol", type=speed, default=None, help="final bracket, m/s (default 1e-6 adaptive, 0.005 sweep)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=_cmd_critical_speed)
 
-    p = sub.add_parser("modes", help="all eigenvalues at one speed")
-    add_model_options(p)
+
+def _modes_options(p) -> None:
     p.add_argument("--speed", type=speed, required=True, help="speed, m/s or with unit (e.g. 180km/h)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=_cmd_modes)
 
-    p = sub.add_parser("locus", help="root locus over speed, modes tracked by eigenvector")
-    add_model_options(p)
-    p.add_argument("--vmin", type=speed, default=2.0)
-    p.add_argument("--vmax", type=speed, default=100.0)
+
+def _locus_options(p) -> None:
+    p.add_argument("--vmin", type=speed, default=2.0, help="lowest speed (2 m/s)")
+    p.add_argument("--vmax", type=speed, default=100.0, help="highest speed (100 m/s)")
     p.add_argument("--n", type=count("--n"), default=197, help="number of speeds (197)")
-    add_output_options(p, "out/locus")
-    p.add_argument("--json", action="store_true")
-    p.set_defaults(func=_cmd_locus)
 
-    p = sub.add_parser("sensitivity", help="elasticity of the critical speed to every parameter")
-    add_model_options(p)
-    p.add_argument("--json", action="store_true")
-    p.set_defaults(func=_cmd_sensitivity)
+
+COMMANDS = (
+    Command("critical-speed", _cmd_critical_speed, _critical_speed_options),
+    Command("modes", _cmd_modes, _modes_options),
+    Command("locus", _cmd_locus, _locus_options, out="out/locus"),
+    Command("sensitivity", _cmd_sensitivity),
+)

@@ -4,11 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from railhunt.commands.command import Command
 from railhunt.commands.common import (
     CRITICAL_SPEED_METHODS,
     MAP_LIMIT,
-    add_model_options,
-    add_output_options,
     add_run_options,
     finite,
     model_and_parameters,
@@ -18,7 +17,7 @@ from railhunt.commands.common import (
 )
 from railhunt.errors import RailhuntError
 
-__all__ = ["register"]
+__all__ = ["COMMANDS"]
 
 
 def _values(model, name: str, args) -> list:
@@ -40,6 +39,7 @@ def _values(model, name: str, args) -> list:
 
 
 def _cmd_study(args) -> int:
+    """critical speed against one parameter (Figs 16-20 with --paper)"""
     from railhunt.io.writers import write_study
     from railhunt.reproduction.claims import paper_studies
     from railhunt.studies.study import study
@@ -83,11 +83,8 @@ def _cmd_study(args) -> int:
         params,
         args.parameter,
         _values(model, args.parameter, args),
-        step=args.step,
         vmax=args.vmax,
-        method=args.method,
-        continuation=not args.no_continuation,
-        **run,
+        **_search(args, run),
     )
     written = write_study(result, args.out, f"{model.name}: critical speed against {args.parameter}")
     if args.json:
@@ -124,6 +121,7 @@ def _comfort_study(model, params, args) -> int:
 
 
 def _cmd_map(args) -> int:
+    """critical speed over two parameters, with contours"""
     import numpy as np
 
     from railhunt.io.writers import write_map
@@ -156,10 +154,7 @@ def _cmd_map(args) -> int:
         axes[1][0],
         axes[1][1],
         force=args.force,
-        step=args.step,
-        method=args.method,
-        continuation=not args.no_continuation,
-        **run_options(args),
+        **_search(args, run_options(args)),
     )
     written = write_map(result, args.out, f"{model.name}: critical speed (m/s)")
     if args.json:
@@ -172,6 +167,7 @@ def _cmd_map(args) -> int:
 
 
 def _cmd_calibrate(args) -> int:
+    """the parameter value that gives a target critical speed"""
     from railhunt.model.units import parse_quantity
     from railhunt.studies.calibration import calibrate
 
@@ -194,7 +190,8 @@ def _cmd_calibrate(args) -> int:
     return 0
 
 
-def _add_method_options(p) -> None:
+def _add_method_options(p, step: float) -> None:
+    add_run_options(p)
     p.add_argument(
         "--method",
         choices=CRITICAL_SPEED_METHODS,
@@ -204,27 +201,22 @@ def _add_method_options(p) -> None:
     p.add_argument(
         "--no-continuation", action="store_true", help="search every design afresh (no start from its neighbour)"
     )
+    p.add_argument("--step", type=speed, default=step, help=f"sweep step for --method sweep, m/s ({step:g})")
 
 
-def register(sub) -> None:
-    """Add this module's subcommands (study, map, calibrate, sensitivity) to the parser.
+def _search(args, run: dict) -> dict:
+    """The keywords of ``study`` and ``study_map`` that say how and where each design is searched."""
+    return {"step": args.step, "method": args.method, "continuation": not args.no_continuation, **run}
 
-    Parameters
-    ----------
-    sub : argparse._SubParsersAction
-        The ``railhunt`` parser's subcommands.
-    """
-    p = sub.add_parser("study", help="critical speed against one parameter (Figs 16-20 with --paper)")
-    add_model_options(p)
+
+def _study_options(p) -> None:
     p.add_argument("parameter", nargs="?", help="parameter name, e.g. kox")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--values", nargs="+", help="values, SI or with units")
     g.add_argument("--range", nargs=3, metavar=("START", "STOP", "N"), help="N values from START to STOP")
     p.add_argument("--paper", action="store_true", help="reproduce Figs 16-20 with the paper's claims beside")
-    add_run_options(p)
-    _add_method_options(p)
-    p.add_argument("--step", type=speed, default=0.5, help="sweep step for --method sweep, m/s (0.5)")
-    p.add_argument("--vmax", type=speed, default=150.0)
+    _add_method_options(p, 0.5)
+    p.add_argument("--vmax", type=speed, default=150.0, help="highest speed searched (150 m/s)")
     p.add_argument(
         "--output",
         default="critical_speed",
@@ -233,35 +225,33 @@ def register(sub) -> None:
     )
     p.add_argument("--speed", type=speed, default=None, help="speed of a comfort output, m/s or with unit")
     p.add_argument("--track", default="erri-low", help="track spectrum of a comfort output (erri-low)")
-    add_output_options(p, "out/study")
-    p.add_argument("--json", action="store_true")
-    p.set_defaults(func=_cmd_study)
 
-    p = sub.add_parser(
-        "map",
-        help="critical speed over two parameters, with contours",
-        usage="railhunt map [-h] [options] P1 START STOP N P2 START STOP N",  # argparse would repeat nargs=8 x8
-    )
-    add_model_options(p)
+
+def _map_options(p) -> None:
     p.add_argument(
         "grid",
         nargs=8,
         metavar="P1 START STOP N P2 START STOP N",
         help="two parameters, each with the START, STOP (SI or with units) and number N of its values",
     )
-    _add_method_options(p)
-    p.add_argument("--step", type=speed, default=2.0, help="sweep step for --method sweep, m/s (2)")
-    add_run_options(p)
-    add_output_options(
-        p, "out/map", f"allow more than {MAP_LIMIT} designs, and overwrite same-named files railhunt did not write"
-    )
-    p.add_argument("--json", action="store_true")
-    p.set_defaults(func=_cmd_map)
+    _add_method_options(p, 2.0)
 
-    p = sub.add_parser("calibrate", help="the parameter value that gives a target critical speed")
-    add_model_options(p)
-    p.add_argument("parameter")
+
+def _calibrate_options(p) -> None:
+    p.add_argument("parameter", help="the parameter to adjust, e.g. kox")
     p.add_argument("--target", type=speed, required=True, help="target critical speed, m/s or with unit")
     p.add_argument("--bounds", nargs=2, metavar=("LO", "HI"), help="search bounds, SI or with units")
-    p.add_argument("--json", action="store_true")
-    p.set_defaults(func=_cmd_calibrate)
+
+
+COMMANDS = (
+    Command("study", _cmd_study, _study_options, out="out/study"),
+    Command(
+        "map",
+        _cmd_map,
+        _map_options,
+        out="out/map",
+        force_help=f"allow more than {MAP_LIMIT} designs, and overwrite same-named files railhunt did not write",
+        usage="railhunt map [-h] [options] P1 START STOP N P2 START STOP N",
+    ),
+    Command("calibrate", _cmd_calibrate, _calibrate_options),
+)
