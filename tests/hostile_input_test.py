@@ -233,7 +233,7 @@ def test_an_unexpected_exception_is_one_line_with_status_1(capsys, monkeypatch):
 def test_workers_above_the_cores_are_capped_with_a_note(capsys, monkeypatch):
     import argparse
 
-    from railhunt.commands.common import run_options
+    from railhunt.commands.studies import run_options
 
     monkeypatch.setattr("os.cpu_count", lambda: 2)
     opts = run_options(argparse.Namespace(workers=64, scheduler=None, serial=False))

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 from typing import TYPE_CHECKING
 
 from railhunt.commands.command import Command
-from railhunt.commands.common import model_and_parameters, quantity, speed
+from railhunt.commands.common import files_in, model_and_parameters, print_json, print_written, quantity, speed
 from railhunt.commands.response import add_band_option
 from railhunt.errors import RailhuntError
 
@@ -47,12 +46,6 @@ def speed_range(text: str) -> np.ndarray:
     return start + step * np.arange(count)
 
 
-def _dumps(data) -> str:
-    from railhunt.io.output import json_ready
-
-    return json.dumps(json_ready(data), indent=2)
-
-
 def _cmd_frf(args) -> int:
     """frequency response from the track alignment (wheelbase filter included)"""
     import numpy as np
@@ -87,9 +80,9 @@ def _cmd_frf(args) -> int:
             write_csv(tmp / "frf.csv", names, cols)
             write_json(tmp / "frf.json", _frf_dict(result, peaks))
             plot_frf(result, tmp / "frf", f"{model.name}: FRF from the track alignment at {args.speed:g} m/s")
-            written = [str(args.out) + "/" + p.name for p in sorted(tmp.iterdir())]
+            written = files_in(args.out, tmp)
     if args.json:
-        print(_dumps({**_frf_dict(result, peaks), "files": written}))
+        print_json({**_frf_dict(result, peaks), "files": [str(p) for p in written]}, indent=2)
         return 0
     print(
         f"{model.name}: frequency response from the alignment at {args.speed:g} m/s ({result.method}), "
@@ -98,8 +91,7 @@ def _cmd_frf(args) -> int:
     for name, unit in zip(result.names, result.units):
         text = ", ".join(f"{p['magnitude']:.4g} {unit}/m at {p['frequency_hz']:.3f} Hz" for p in peaks[name])
         print(f"  {name}: peaks {text or '-'}")
-    if written:
-        print("wrote " + ", ".join(written))
+    print_written(written)
     return 0
 
 
@@ -121,7 +113,7 @@ def _cmd_comfort(args) -> int:
         result = signal_comfort(t, a, method=args.weighting)
         data = {"signal": args.signal, "duration_s": float(t[-1] - t[0]), **result.to_dict()}
         if args.json:
-            print(_dumps(data))
+            print_json(data, indent=2)
             return 0
         print(f"{args.signal}: {t.size} samples, {t[-1] - t[0]:g} s")
         print(f"  Wz (Sperling, lateral) = {result.wz:.3f}")
@@ -143,7 +135,7 @@ def _cmd_comfort(args) -> int:
         if args.check is not None and result.stable:
             data["simulation"] = _simulated_check(model, params, args, spectrum, result.point)
         if args.json:
-            print(_dumps(data))
+            print_json(data, indent=2)
             return 0
         ind = result.indices
         if not result.stable:
@@ -173,15 +165,14 @@ def _cmd_comfort(args) -> int:
         with output_folder(args.out) as tmp:
             write_json(tmp / "comfort.json", curve.to_dict())
             plot_comfort_speed([curve], tmp / "comfort_speed", f"{model.name}: ride comfort on {spectrum.name}")
-            written = [str(args.out) + "/" + p.name for p in sorted(tmp.iterdir())]
+            written = files_in(args.out, tmp)
     if args.json:
-        print(_dumps({**curve.to_dict(), "files": written}))
+        print_json({**curve.to_dict(), "files": [str(p) for p in written]}, indent=2)
         return 0
     print(f"{model.name} on {spectrum.name}: speed (m/s), Wz, C_Cy (m/s^2), rms (m/s^2)")
     for v, wz, cc, rms in zip(curve.speed, curve.wz, curve.cc_y, curve.rms_acceleration):
         print(f"  {v:8.3f}  {wz:6.3f}  {cc:8.4f}  {rms:8.4f}" if math.isfinite(wz) else f"  {v:8.3f}  unstable")
-    if written:
-        print("wrote " + ", ".join(written))
+    print_written(written)
     return 0
 
 

@@ -8,9 +8,8 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
-import re
 import sys
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 from railhunt.errors import RailhuntError
@@ -25,8 +24,6 @@ __all__ = [
     "quantity",
     "speed",
     "add_model_options",
-    "add_run_options",
-    "run_options",
     "load",
     "model_and_parameters",
     "finite",
@@ -230,14 +227,44 @@ def print_json(data, *, indent: int | None = None, default=None) -> None:
     """
     import json
 
-    from railhunt.io.output import current_notes
+    from railhunt.io.output import current_notes, json_ready
 
     notes = current_notes()
     if notes and isinstance(data, dict):
         data = {**data, "notes": [*data.get("notes", []), *notes]}
     elif notes and isinstance(data, list):
         data = {"notes": notes, "results": data}
-    print(json.dumps(data, indent=indent, default=default))
+    print(json.dumps(json_ready(data), indent=indent, default=default))
+
+
+def files_in(folder, staging) -> list[Path]:
+    """The files of a staging folder of :func:`railhunt.io.output.output_folder`, named as they will be in ``folder``.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        The output folder (``--out``).
+    staging : pathlib.Path
+        The staging folder the ``with output_folder(folder)`` block writes into.
+
+    Returns
+    -------
+    list of pathlib.Path
+        ``folder / name`` of every file, sorted by name.
+    """
+    return [Path(folder) / p.name for p in sorted(staging.iterdir())]
+
+
+def print_written(paths) -> None:
+    """Print ``wrote A, B, ...``, the files a command wrote (nothing when there are none).
+
+    Parameters
+    ----------
+    paths : list of str or pathlib.Path
+        The files.
+    """
+    if paths:
+        print("wrote " + ", ".join(str(p) for p in paths))
 
 
 def model_and_parameters(args) -> tuple[Model, Parameters]:
@@ -281,56 +308,6 @@ def finite(x):
         ``x`` when finite, else None.
     """
     return None if x is None or not math.isfinite(x) else x
-
-
-def add_run_options(p: argparse.ArgumentParser) -> None:
-    """Add ``--workers``, ``--scheduler`` and ``--serial`` (where a study runs) to ``p``.
-
-    Parameters
-    ----------
-    p : argparse.ArgumentParser
-        The subcommand's parser.
-    """
-    p.add_argument("--workers", type=count("--workers"), help="start a local Dask cluster of N worker processes")
-    p.add_argument("--scheduler", metavar="ADDRESS", help="run on an existing Dask scheduler, e.g. tcp://host:8786")
-    p.add_argument("--serial", action="store_true", help="run in this process (default: all local cores)")
-
-
-_ADDRESS = re.compile(r"^(?:(?:tcp|tls|ws|wss|ucx)://)?(?:\[[0-9a-fA-F:]+\]|[A-Za-z0-9_.-]+):(\d{1,5})$")
-
-
-def run_options(args) -> dict:
-    """The parallel-run options, checked: a scheduler address as tcp://HOST:PORT, workers capped at the cores.
-
-    Parameters
-    ----------
-    args : argparse.Namespace
-        Parsed arguments with ``workers``, ``scheduler`` and ``serial`` (see :func:`add_run_options`).
-
-    Returns
-    -------
-    dict
-        ``{"workers": int or None, "scheduler": str or None, "serial": bool}``.
-    """
-    workers, scheduler = args.workers, args.scheduler
-    if args.serial and (workers is not None or scheduler is not None):
-        raise RailhuntError("--serial runs in this process: give it without --workers or --scheduler")
-    if workers is not None and scheduler is not None:
-        raise RailhuntError("--workers starts a local cluster, --scheduler uses a running one: give one of them")
-    if scheduler is not None:
-        match = _ADDRESS.match(scheduler.strip())
-        if not match or not 0 < int(match.group(1)) < 65536:
-            raise RailhuntError(
-                f"--scheduler: {scheduler!r} is not a Dask scheduler address; write tcp://HOST:PORT, "
-                "e.g. tcp://127.0.0.1:8786"
-            )
-    cores = os.cpu_count() or 1
-    if workers is not None and workers > cores:
-        print(
-            f"railhunt: note: --workers {workers} is more than the {cores} cores here; using {cores}", file=sys.stderr
-        )
-        workers = cores
-    return {"workers": workers, "scheduler": scheduler, "serial": args.serial}
 
 
 def derivation():

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from railhunt.commands.command import Command
-from railhunt.commands.common import quantity, speed
+from railhunt.commands.common import files_in, print_json, print_written, quantity, speed
 from railhunt.errors import RailhuntError
 
 if TYPE_CHECKING:
@@ -120,9 +119,9 @@ def _cmd_contact(args) -> int:
             write_json(tmp / "contact.json", data)
             plot_profiles(track, tmp / "profiles", title)
             plot_contact(table, tmp / "contact", title)
-            written = sorted(p.name for p in tmp.iterdir())
+            written = files_in(args.out, tmp)
     if args.json:
-        print(json.dumps(data))
+        print_json(data)
         return 0
     info = table.info
     print(
@@ -141,7 +140,7 @@ def _cmd_contact(args) -> int:
         print("two-point contact / contact jumps at y (mm): " + ", ".join(
             f"[{a * 1e3:.1f}, {b * 1e3:.1f}]" for a, b in table.two_point_contact))  # fmt: skip
     if args.out:
-        print("wrote " + ", ".join(str(Path(args.out) / n) for n in written))
+        print_written(written)
     return 0
 
 
@@ -174,7 +173,7 @@ def _cmd_conicity(args) -> int:
             write_json(tmp / "conicity.json", data)
             plot_conicity(curve, tmp / "conicity", f"equivalent conicity, {label}")
     if args.json:
-        print(json.dumps(data))
+        print_json(data)
         return 0
     print(f"equivalent conicity ({args.method}), {label}")
     for a, c in zip(curve.amplitude, curve.conicity):
@@ -270,7 +269,7 @@ def _cmd_quasilinear(args) -> int:
             plot_quasilinear(result, tmp / "quasilinear", f"{model.name}: {args.contact} {args.inclination}, "
                              f"gauge {args.gauge:g} m, flange-back {args.flange_back:g} m")  # fmt: skip
     if args.json:
-        print(json.dumps(data))
+        print_json(data)
         return 0
     print(
         f"{model.name}, {args.contact} {args.inclination}, gauge {args.gauge:g} m, flange-back {args.flange_back:g} m"

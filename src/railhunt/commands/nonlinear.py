@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import json
 import sys
 
 from railhunt.commands.command import Command
-from railhunt.commands.common import finite, model_and_parameters, quantity, speed
+from railhunt.commands.common import model_and_parameters, print_json, print_written, quantity, speed
 from railhunt.commands.response import add_track_options, coordinate_values, track_from_options
 from railhunt.errors import RailhuntError
 
@@ -84,7 +83,7 @@ def _cmd_simulate(args) -> int:
     written = write_response(response, args.out, figures=not args.no_figures, title=title)
     summary = response.summary()
     if args.json:
-        print(json.dumps({**summary, "files": [str(p) for p in written]}, indent=2, default=finite))
+        print_json({**summary, "files": [str(p) for p in written]}, indent=2)
         return 0
     w = response.wheelrail
     print(f"{title}, {args.duration:g} s")
@@ -97,7 +96,7 @@ def _cmd_simulate(args) -> int:
         print(
             f"  EN 14363: f0 = {a['hunting_frequency']:.2f} Hz, (sum Y)rms = {rms:.2f} kN (limit {lim:.2f}): {verdict}"
         )
-    print("wrote " + ", ".join(str(p) for p in written))
+    print_written(written)
     return 0
 
 
@@ -119,7 +118,7 @@ def _cmd_critical(args) -> int:
     d = result.to_dict()
     if args.json:
         d["branches"] = [{k: b[k] for k in ("speed", "amplitude", "period", "stable", "branch")} for b in d["branches"]]
-        print(json.dumps({**d, "files": [str(p) for p in written]}, indent=2, default=finite))
+        print_json({**d, "files": [str(p) for p in written]}, indent=2)
         return 0
     lin, nl = result.linear_critical_speed, result.nonlinear_critical_speed
     print(f"{model.name}, {args.contact}, {args.creep} creep, mu = {args.friction:g}, flange {args.flange}")
@@ -130,8 +129,7 @@ def _cmd_critical(args) -> int:
     for note in (result.settings.get("note"),):
         if note:
             print(f"railhunt: note: {note}", file=sys.stderr)
-    if written:
-        print("wrote " + ", ".join(str(p) for p in written))
+    print_written(written)
     return 0
 
 

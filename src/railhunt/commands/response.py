@@ -3,10 +3,17 @@
 from __future__ import annotations
 
 import sys
-from pathlib import Path
 
 from railhunt.commands.command import Command
-from railhunt.commands.common import finite, model_and_parameters, print_json, quantity, seed, speed
+from railhunt.commands.common import (
+    files_in,
+    model_and_parameters,
+    print_json,
+    print_written,
+    quantity,
+    seed,
+    speed,
+)
 from railhunt.errors import RailhuntError
 
 __all__ = ["COMMANDS", "add_track_options", "add_band_option", "track_from_options", "coordinate_values"]
@@ -40,7 +47,7 @@ def _cmd_simulate(args) -> int:
         written += _near_critical(model, params, track, args, options)
     summary = response.summary()
     if args.json:
-        print_json({**summary, "files": [str(p) for p in written]}, indent=2, default=finite)
+        print_json({**summary, "files": [str(p) for p in written]}, indent=2)
         return 0
     print(f"{model.name} at {args.speed:g} m/s on {args.track}, {args.duration:g} s, {args.method}")
     g = response.growth
@@ -56,7 +63,7 @@ def _cmd_simulate(args) -> int:
     for name in [n for n in lateral if n] + accelerations:
         if name in outs:
             print(f"  max |{name}| = {outs[name]['max_abs']:.4g} {outs[name]['unit']}, rms {outs[name]['rms']:.4g}")
-    print("wrote " + ", ".join(str(p) for p in written))
+    print_written(written)
     return 0
 
 
@@ -85,8 +92,8 @@ def _near_critical(model, params, track, args, options) -> list:
         runs.append((f"{factor:.1f} x critical speed ({label})", r))
     with output_folder(args.out) as tmp:
         plot_axle_speeds(runs, tmp / "axle_near_critical")
-        names = sorted(p.name for p in tmp.iterdir())
-    return [Path(args.out) / n for n in names]
+        written = files_in(args.out, tmp)
+    return written
 
 
 def coordinate_values(texts, model, option: str) -> dict:

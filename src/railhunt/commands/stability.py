@@ -3,10 +3,18 @@
 from __future__ import annotations
 
 import sys
-from pathlib import Path
 
 from railhunt.commands.command import Command
-from railhunt.commands.common import CRITICAL_SPEED_METHODS, count, finite, model_and_parameters, print_json, speed
+from railhunt.commands.common import (
+    CRITICAL_SPEED_METHODS,
+    count,
+    files_in,
+    finite,
+    model_and_parameters,
+    print_json,
+    print_written,
+    speed,
+)
 from railhunt.commands.contact import add_contact_options, apply_contact
 
 __all__ = ["COMMANDS"]
@@ -138,7 +146,7 @@ def _cmd_locus(args) -> int:
     with output_folder(args.out) as tmp:
         write_json(tmp / "locus.json", data)
         plot_root_locus(locus, tmp / "locus", f"{model.name}: root locus, {args.vmin:g} to {args.vmax:g} m/s")
-        names = sorted(p.name for p in tmp.iterdir())
+        written = files_in(args.out, tmp)
     if args.json:
         print_json(data)
         return 0
@@ -147,7 +155,7 @@ def _cmd_locus(args) -> int:
         i = locus.least_damped(k)
         freq = f"{locus.frequency_hz[i, k]:6.2f} Hz" if locus.characters[k] == "oscillatory" else "     -   "
         print(f"  {n:<62} damping ratio {locus.damping_ratio[i, k]:+.4f} at {speeds[i]:5.1f} m/s, {freq}")
-    print("wrote " + ", ".join(str(Path(args.out) / n) for n in names))
+    print_written(written)
     return 0
 
 

@@ -1,23 +1,76 @@
-"""Commands for parameter studies: study (and --paper), map, calibrate."""
+"""Commands for parameter studies: study (and --paper), map, calibrate, and where they run (here, local cores, Dask)."""
 
 from __future__ import annotations
 
+import argparse
+import os
+import re
+import sys
 from pathlib import Path
 
 from railhunt.commands.command import Command
 from railhunt.commands.common import (
     CRITICAL_SPEED_METHODS,
     MAP_LIMIT,
-    add_run_options,
-    finite,
+    count,
     model_and_parameters,
     print_json,
-    run_options,
+    print_written,
     speed,
 )
 from railhunt.errors import RailhuntError
 
-__all__ = ["COMMANDS"]
+__all__ = ["COMMANDS", "add_run_options", "run_options"]
+
+
+def add_run_options(p: argparse.ArgumentParser) -> None:
+    """Add ``--workers``, ``--scheduler`` and ``--serial`` (where a study runs) to ``p``.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The subcommand's parser.
+    """
+    p.add_argument("--workers", type=count("--workers"), help="start a local Dask cluster of N worker processes")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on an existing Dask scheduler, e.g. tcp://host:8786")
+    p.add_argument("--serial", action="store_true", help="run in this process (default: all local cores)")
+
+
+_ADDRESS = re.compile(r"^(?:(?:tcp|tls|ws|wss|ucx)://)?(?:\[[0-9a-fA-F:]+\]|[A-Za-z0-9_.-]+):(\d{1,5})$")
+
+
+def run_options(args) -> dict:
+    """The parallel-run options, checked: a scheduler address as tcp://HOST:PORT, workers capped at the cores.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments with ``workers``, ``scheduler`` and ``serial`` (see :func:`add_run_options`).
+
+    Returns
+    -------
+    dict
+        ``{"workers": int or None, "scheduler": str or None, "serial": bool}``.
+    """
+    workers, scheduler = args.workers, args.scheduler
+    if args.serial and (workers is not None or scheduler is not None):
+        raise RailhuntError("--serial runs in this process: give it without --workers or --scheduler")
+    if workers is not None and scheduler is not None:
+        raise RailhuntError("--workers starts a local cluster, --scheduler uses a running one: give one of them")
+    if scheduler is not None:
+        match = _ADDRESS.match(scheduler.strip())
+        if not match or not 0 < int(match.group(1)) < 65536:
+            raise RailhuntError(
+                f"--scheduler: {scheduler!r} is not a Dask scheduler address; write tcp://HOST:PORT, "
+                "e.g. tcp://127.0.0.1:8786"
+            )
+    cores = os.cpu_count() or 1
+    if workers is not None and workers > cores:
+        print(
+            f"railhunt: note: --workers {workers} is more than the {cores} cores here; using {cores}", file=sys.stderr
+        )
+        workers = cores
+    return {"workers": workers, "scheduler": scheduler, "serial": args.serial}
 
 
 def _values(model, name: str, args) -> list:
@@ -62,8 +115,7 @@ def _cmd_study(args) -> int:
                         **r.result.to_dict(),
                     }
                     for r in rows
-                ],
-                default=finite,
+                ]
             )
             return 0
         written = []
@@ -93,7 +145,7 @@ def _cmd_study(args) -> int:
     print(f"{'value':>14} {'v_cr (m/s)':>11} {'km/h':>7} {'f (Hz)':>7}  mode")
     for x, v, f, m in zip(result.values, result.critical_speed, result.frequency_hz, result.mode):
         print(f"{x:14.6g} {v:11.3f} {v * 3.6:7.1f} {f:7.3f}  {m}")
-    print("wrote " + ", ".join(str(p) for p in written))
+    print_written(written)
     return 0
 
 
@@ -111,12 +163,12 @@ def _comfort_study(model, params, args) -> int:
     title = f"{model.name}: {args.output} at {args.speed:g} m/s on {result.track} against {args.parameter}"
     written = write_comfort_study(result, args.out, title)
     if args.json:
-        print_json(result.to_dict(), default=finite)
+        print_json(result.to_dict())
         return 0
     print(f"{'value':>14} {args.output:>16}")
     for x, v in zip(result.values, result.value):
         print(f"{x:14.6g} {v:16.5g}")
-    print("wrote " + ", ".join(str(p) for p in written))
+    print_written(written)
     return 0
 
 
@@ -162,7 +214,7 @@ def _cmd_map(args) -> int:
         return 0
     finite = result.critical_speed[np.isfinite(result.critical_speed)]
     print(f"{result.critical_speed.size} designs: critical speed {finite.min():.2f} to {finite.max():.2f} m/s")
-    print("wrote " + ", ".join(str(p) for p in written))
+    print_written(written)
     return 0
 
 
