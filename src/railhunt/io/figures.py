@@ -13,7 +13,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-__all__ = ["plt", "save", "finish"]
+__all__ = ["save", "finish"]
 
 
 def save(fig, stem: Path) -> list[Path]:
