@@ -74,3 +74,14 @@ def test_both_simulate_commands_refuse_a_negative_seed_in_one_line(capsys, comma
         main([*command, "--speed", "30", "--seed", "-1"])
     err = capsys.readouterr().err
     assert exc.value.code == 2 and "--seed: seed must be at least 0, got -1" in err and len(err.splitlines()) == 1
+
+
+def test_the_parser_main_builds_for_one_command_parses_it_as_the_full_parser_does():
+    full = _subparsers(build_parser())
+    for name in full:
+        alone = _subparsers(build_parser(name))
+        assert alone[name].format_help() == full[name].format_help(), name
+        others = [n for n in alone if n != name]
+        assert all(len(alone[n]._actions) == 1 for n in others)  # listed, with -h only
+    argv = ["critical-speed", "--vmax", "200km/h", "--set", "kox=2MN/m", "--json"]
+    assert vars(build_parser("critical-speed").parse_args(argv)) == vars(build_parser().parse_args(argv))

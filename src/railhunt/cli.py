@@ -10,7 +10,6 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
-import pkgutil
 import signal
 import sys
 import warnings
@@ -46,16 +45,24 @@ def command_groups() -> list:
         Each has ``COMMANDS``, a tuple of :class:`~railhunt.commands.command.Command`; a new module in
         ``commands/`` is picked up without editing this file.
     """
+    # the files themselves, not pkgutil.iter_modules: it imports inspect, which railhunt --help does not need
+    found = {f.removesuffix(".py") for d in railhunt.commands.__path__ for f in os.listdir(d) if f.endswith(".py")}
     names = sorted(
-        (m.name for m in pkgutil.iter_modules(railhunt.commands.__path__) if m.name not in ("common", "command")),
+        found - {"__init__", "common", "command"},
         key=lambda n: (GROUP_ORDER.index(n) if n in GROUP_ORDER else len(GROUP_ORDER), n),
     )
     modules = [importlib.import_module(f"railhunt.commands.{n}") for n in names]
     return [m for m in modules if hasattr(m, "COMMANDS")]
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     """The ``railhunt`` argument parser with the subcommands of every command group.
+
+    Parameters
+    ----------
+    command : str, optional
+        Give only this subcommand its options (the others are listed with their help, which is all
+        ``railhunt --help`` shows); by default every subcommand has its options.
 
     Returns
     -------
@@ -67,8 +74,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for group in command_groups():
-        for command in group.COMMANDS:
-            command.add_to(sub)
+        for c in group.COMMANDS:
+            c.add_to(sub, options=command is None or c.name == command)
     return parser
 
 
@@ -136,7 +143,8 @@ def _main(argv: Sequence[str] | None) -> int:
     except ValueError:  # not the main thread (e.g. called from a worker thread): leave signals alone
         pass
     try:
-        parser = build_parser()
+        argv = sys.argv[1:] if argv is None else list(argv)
+        parser = build_parser(argv[0] if argv else "")  # only the subcommand that runs gets its options
         args = parser.parse_args(argv)
         import numpy as np  # after parsing: ``--help`` and usage errors import no NumPy
 

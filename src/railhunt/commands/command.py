@@ -8,15 +8,14 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from railhunt.commands.common import add_model_options, add_output_options
 
 __all__ = ["Command"]
 
 
-@dataclass(frozen=True)
-class Command:
+class Command(NamedTuple):  # a NamedTuple, not a dataclass: ``railhunt --help`` need not import inspect
     """One subcommand of ``railhunt``: its name and help, the function that runs it and the options it takes.
 
     Attributes
@@ -57,13 +56,16 @@ class Command:
     usage: str | None = None
     subcommands: tuple = ()
 
-    def add_to(self, sub) -> argparse.ArgumentParser:
+    def add_to(self, sub, options: bool = True) -> argparse.ArgumentParser:
         """Add this subcommand (and a group's subcommands) to the subparsers ``sub``.
 
         Parameters
         ----------
         sub : argparse._SubParsersAction
             What ``add_subparsers()`` of the parent parser returned.
+        options : bool, optional
+            Add the options too; without them the subcommand is only listed, with its help, as for
+            ``railhunt --help`` (adding the options of every subcommand costs tens of milliseconds).
 
         Returns
         -------
@@ -72,6 +74,8 @@ class Command:
         """
         text = self.help or (self.run.__doc__ or "").strip().splitlines()[0]
         p = sub.add_parser(self.name, help=text, **({"usage": self.usage} if self.usage else {}))
+        if not options:
+            return p
         if self.subcommands:
             nested = p.add_subparsers(dest=f"{self.name}_command", required=True, metavar="SUBCOMMAND")
             for command in self.subcommands:
