@@ -26,6 +26,7 @@ LAYERS = {
     "reproduction": 9,
     "cli": 10,
     "commands": 10,
+    "__main__": 10,
     "__init__": 11,
 }
 

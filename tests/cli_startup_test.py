@@ -75,3 +75,8 @@ def test_critical_speed_without_contact_loads_no_figures_contact_or_workers():
         "print('LOADED', loaded)\n"
     )
     assert "LOADED []" in _run(code)
+
+
+def test_python_dash_m_railhunt_is_the_command_line():
+    done = subprocess.run([sys.executable, "-m", "railhunt", "modes"], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2 and done.stderr.startswith("railhunt modes: error: the following arguments")
