@@ -4,4 +4,5 @@ import sys
 
 from railhunt.cli import main
 
-sys.exit(main())
+if __name__ == "__main__":  # not when a tool walks the package and imports this module
+    sys.exit(main())
