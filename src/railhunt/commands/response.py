@@ -1,4 +1,4 @@
-"""The simulate command: time response to track irregularities."""
+"""The simulate command (time response to track irregularities) and the track options both simulate commands share."""
 
 from __future__ import annotations
 

@@ -303,7 +303,7 @@ COMMANDS = (
         _map_options,
         out="out/map",
         force_help=f"allow more than {MAP_LIMIT} designs, and overwrite same-named files railhunt did not write",
-        usage="railhunt map [-h] [options] P1 START STOP N P2 START STOP N",
+        usage="railhunt map [-h] [options] P1 START STOP N P2 START STOP N",  # argparse would repeat nargs=8 x8
     ),
     Command("calibrate", _cmd_calibrate, _calibrate_options),
 )
