@@ -62,7 +62,17 @@ ROS34PW2 = {
 
 
 def rosenbrock(
-    fun, linearise, t_end, x0, t_eval, *, rtol=1e-6, atol=1e-9, max_step=math.inf, first_step=None, controlled=None,
+    fun,
+    linearise,
+    t_end,
+    x0,
+    t_eval,
+    *,
+    rtol=1e-6,
+    atol=1e-9,
+    max_step=math.inf,
+    first_step=None,
+    controlled=None,
     refresh=1,
 ):
     """Integrate x' = f(t, x) from t = 0 to ``t_end`` by ROS34PW2 with step control; states at ``t_eval``.

@@ -56,7 +56,7 @@ CONTINUATION = {
     "max_windows": 5,
     "tol": 0.03,
     "floor": 2e-4,
-    "method": "LSODA",
+    "method": "ROS34PW2",
 }
 #: Deceleration ramps (m/s, m/s^2), from 4 s at the start speed after 6 mm of the leading wheelset.
 RAMPS = {

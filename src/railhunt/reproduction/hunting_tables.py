@@ -93,18 +93,18 @@ def hunting_sections(results) -> list[dict]:
     contacts = "; ".join(f"{name}: {text}" for name, text in CONTACTS.items())
     intro = (
         "Computed here: coach17 (Table 1), Shen-Hedrick-Elkins creep, mu = 0.3, model creep coefficients "
-        f"(chi = 190), SciPy LSODA; {contacts}. Hopf: the centred running's loss of stability (eigenvalues "
-        f"of the Jacobian at the centre). Continuation: from {c['vmax']:g} m/s down in {c['step']:g} m/s "
-        f"steps, each speed in {c['window']:g} s windows (at most {c['max_windows']}) until two agree within "
-        f"{c['tol'] * 100:g} %, the fold bisected {c['refine']} times (to {c['step'] / 2 ** c['refine']:.2f} m/s). "
-        "Ramp: 4 s at the start "
-        "speed from 6 mm of the leading wheelset, then the deceleration; a ramp this fast lags the fold (the "
-        "oscillation dies out after it). The two methods ask different questions: the ramp reports where the "
-        "leading wheelset's peaks fall below half their amplitude at the start (the collapse of the large cycle), "
-        f"the continuation the lowest speed at which a motion above {c['floor'] * 1e3:g} mm neither settles to zero "
-        "nor decays steadily within its windows, so a small-amplitude cycle (or a slow decay) below the large cycle's "
-        "collapse puts the fold lower than the ramp. Coarse but honest settings: the README's section "
-        "'Nonlinear hunting' gives finer ones."
+        f"(chi = 190), integrated by {c['method']} (railhunt.nonlinear.simulate); {contacts}. Hopf: the "
+        "centred running's loss of stability (eigenvalues of the Jacobian at the centre). Continuation: from "
+        f"{c['vmax']:g} m/s down in {c['step']:g} m/s steps, each speed in {c['window']:g} s windows (at most "
+        f"{c['max_windows']}) until two agree within {c['tol'] * 100:g} %, the fold bisected {c['refine']} times "
+        f"(to {c['step'] / 2 ** c['refine']:.2f} m/s). Ramp: 4 s at the start speed from 6 mm of the leading "
+        "wheelset, then the deceleration; a ramp this fast lags the fold (the oscillation dies out after it). "
+        "The two methods ask different questions: the ramp reports where the leading wheelset's peaks fall "
+        "below half their amplitude at the start (the collapse of the large cycle), the continuation the lowest "
+        f"speed at which a motion above {c['floor'] * 1e3:g} mm neither settles to zero nor decays steadily "
+        "within its windows, so a small-amplitude cycle (or a slow decay) below the large cycle's collapse puts "
+        "the fold lower than the ramp. Coarse but honest settings: the README's section 'Nonlinear hunting' "
+        "gives finer ones."
     )
     sections = [
         {
