@@ -337,20 +337,14 @@ def judge_nonlinear(claims: list[Claim], hunting) -> list[Claim]:
     Returns
     -------
     list of Claim
-        The same rows, the ``sec7-nonlinear`` one judged: it agrees when every contact's nonlinear
-        critical speed lies below its Hopf point.
+        The same rows; ``sec7-nonlinear`` agrees when every contact's nonlinear critical speed is below its Hopf point.
     """
     pairs = [(h.contact, h.hopf_speed, h.nonlinear_critical_speed, h.basis) for h in hunting]
     if not pairs or not all(lin and nl for _, lin, nl, _ in pairs):
         return list(claims)
-    text = "; ".join(f"{c}: {nl:.2f} m/s ({basis}) against {lin:.2f} m/s" for c, lin, nl, basis in pairs)
     below = all(nl < lin for _, lin, nl, _ in pairs)
-    row = _row(
-        "sec7-nonlinear",
-        text,
-        "non-linear below linear" if below else "non-linear not below linear",
-        VERDICTS[0] if below else VERDICTS[1],
-        "coach17 with saturating (Shen-Hedrick-Elkins) creep and flange contact, computed in the report's "
-        "nonlinear hunting section: the Hopf point of the centred running against the nonlinear critical speed",
-    )
+    text = "; ".join(f"{c}: {nl:.2f} m/s ({basis}) against {lin:.2f} m/s" for c, lin, nl, basis in pairs)
+    why = "coach17, Shen-Hedrick-Elkins creep, flange contact (the report's nonlinear hunting): Hopf point against v_nl"
+    comparison = "non-linear below linear" if below else "non-linear not below linear"
+    row = _row("sec7-nonlinear", text, comparison, VERDICTS[0] if below else VERDICTS[1], why)
     return [row if c.id == "sec7-nonlinear" else c for c in claims]
