@@ -14,10 +14,10 @@ from railhunt.reproduction.report import command_line
 def test_the_rebuild_command_carries_every_model_option():
     """The provenance's command parses back to the same model, preset, file, overrides, payload and folder."""
     argv = ["report", "--model", "coach17", "--preset", "table1", "--params", "p.toml", "--set", "kox=2.56 MN/m"]
-    argv += ["--payload", "6.4t", "--out", "out/r", "--quick"]
+    argv += ["--payload", "6.4t", "--out", "out/r", "--quick", "--nonlinear", "fast"]
     args = build_parser().parse_args(argv)
     again = build_parser().parse_args(shlex.split(command_line(_rebuild_argv(args)))[1:])
-    for name in ("model", "preset", "params", "overrides", "payload", "out", "quick"):
+    for name in ("model", "preset", "params", "overrides", "payload", "out", "quick", "nonlinear"):
         assert getattr(again, name) == getattr(args, name), name
     assert again.payload == 6400.0
 

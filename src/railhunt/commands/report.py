@@ -20,7 +20,8 @@ def _rebuild_argv(args) -> list[str]:
     argv += [f"--set={a}" for a in args.overrides]
     if getattr(args, "payload", 0.0):
         argv += ["--payload", f"{args.payload:.10g}kg"]
-    return argv + ["--out", str(args.out)] + (["--quick"] if args.quick else [])
+    argv += ["--out", str(args.out)] + (["--quick"] if args.quick else [])
+    return argv + (["--nonlinear", args.nonlinear] if args.nonlinear else [])
 
 
 def _cmd_report(args) -> int:
@@ -28,7 +29,9 @@ def _cmd_report(args) -> int:
     from railhunt.reproduction.report import build_report, command_line
 
     model, params = model_and_parameters(args)
-    report = build_report(model, params, args.out, quick=args.quick, command=command_line(_rebuild_argv(args)))
+    report = build_report(
+        model, params, args.out, quick=args.quick, nonlinear=args.nonlinear, command=command_line(_rebuild_argv(args))
+    )
     print(f"report: {report.html}")
     print(f"        {report.markdown} (figures in {Path(args.out) / 'figures'})")
     counts = {v: sum(c.verdict == v for c in report.claims) for v in ("agrees", "differs", "cannot be checked")}
@@ -39,11 +42,22 @@ def _cmd_report(args) -> int:
     return 0
 
 
+def _report_options(p) -> None:
+    p.add_argument("--quick", action="store_true", help="coarser grids and shorter runs, no nonlinear hunting (tests)")
+    p.add_argument(
+        "--nonlinear",
+        choices=("full", "fast", "off"),
+        default=None,
+        help="nonlinear hunting: both contacts' continuations (full, the default without --quick), all but the "
+        "S1002/60E1 continuation (fast), or none (off, the default with --quick)",
+    )
+
+
 COMMANDS = (
     Command(
         "report",
         _cmd_report,
-        lambda p: p.add_argument("--quick", action="store_true", help="coarser grids and shorter runs (for tests)"),
+        _report_options,
         out="out/report",
         json=None,
     ),
