@@ -10,13 +10,10 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
-import pkgutil
 import signal
 import sys
 import warnings
 from collections.abc import Sequence
-
-import numpy as np
 
 import railhunt.commands
 from railhunt.errors import RailhuntError
@@ -40,23 +37,32 @@ GROUP_ORDER = ("stability", "response", "comfort", "contact", "nonlinear", "stud
 
 
 def command_groups() -> list:
-    """The modules of :mod:`railhunt.commands` that register subcommands, in :data:`GROUP_ORDER`.
+    """The modules of :mod:`railhunt.commands` that define subcommands, in :data:`GROUP_ORDER`.
 
     Returns
     -------
     list of module
-        Each has ``register(subparsers)``; a new module in ``commands/`` is picked up without editing this file.
+        Each has ``COMMANDS``, a tuple of :class:`~railhunt.commands.command.Command`; a new module in
+        ``commands/`` is picked up without editing this file.
     """
+    # the files themselves, not pkgutil.iter_modules: it imports inspect, which railhunt --help does not need
+    found = {f.removesuffix(".py") for d in railhunt.commands.__path__ for f in os.listdir(d) if f.endswith(".py")}
     names = sorted(
-        (m.name for m in pkgutil.iter_modules(railhunt.commands.__path__) if m.name != "common"),
+        found - {"__init__", "common", "command"},
         key=lambda n: (GROUP_ORDER.index(n) if n in GROUP_ORDER else len(GROUP_ORDER), n),
     )
     modules = [importlib.import_module(f"railhunt.commands.{n}") for n in names]
-    return [m for m in modules if hasattr(m, "register")]
+    return [m for m in modules if hasattr(m, "COMMANDS")]
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     """The ``railhunt`` argument parser with the subcommands of every command group.
+
+    Parameters
+    ----------
+    command : str, optional
+        Give only this subcommand its options (the others are listed with their help, which is all
+        ``railhunt --help`` shows); by default every subcommand has its options.
 
     Returns
     -------
@@ -68,7 +74,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for group in command_groups():
-        group.register(sub)
+        for c in group.COMMANDS:
+            c.add_to(sub, options=command is None or c.name == command)
     return parser
 
 
@@ -130,16 +137,19 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _main(argv: Sequence[str] | None) -> int:
-    from railhunt.io.output import overwrite_allowed
-
     previous = None
     try:
         previous = signal.signal(signal.SIGTERM, _on_sigterm)
     except ValueError:  # not the main thread (e.g. called from a worker thread): leave signals alone
         pass
     try:
-        parser = build_parser()
+        argv = sys.argv[1:] if argv is None else list(argv)
+        parser = build_parser(argv[0] if argv else "")  # only the subcommand that runs gets its options
         args = parser.parse_args(argv)
+        import numpy as np  # after parsing: ``--help`` and usage errors import no NumPy
+
+        from railhunt.io.output import overwrite_allowed
+
         np.seterr(all="ignore")
         with overwrite_allowed(bool(getattr(args, "force", False))):
             return args.func(args)

@@ -2,17 +2,19 @@
 
 from __future__ import annotations
 
-import json
 import math
 import sys
+from typing import TYPE_CHECKING
 
-import numpy as np
-
-from railhunt.commands.common import add_model_options, model_and_parameters, quantity, speed
+from railhunt.commands.command import Command
+from railhunt.commands.common import files_in, model_and_parameters, print_json, print_written, quantity, speed
+from railhunt.commands.response import add_band_option
 from railhunt.errors import RailhuntError
-from railhunt.model.units import parse_quantity
 
-__all__ = ["register", "speed_range"]
+if TYPE_CHECKING:
+    import numpy as np
+
+__all__ = ["COMMANDS", "speed_range"]
 
 
 def speed_range(text: str) -> np.ndarray:
@@ -21,13 +23,17 @@ def speed_range(text: str) -> np.ndarray:
     Parameters
     ----------
     text : str
-        The option's text.
+        The value of ``--speeds``, e.g. ``10:30:0.5``.
 
     Returns
     -------
     numpy.ndarray
         The speeds, m/s (at most 10000).
     """
+    import numpy as np
+
+    from railhunt.model.units import parse_quantity
+
     parts = text.split(":")
     if len(parts) != 3:
         raise RailhuntError(f"--speeds {text!r}: expected START:STOP:STEP")
@@ -40,13 +46,10 @@ def speed_range(text: str) -> np.ndarray:
     return start + step * np.arange(count)
 
 
-def _dumps(data) -> str:
-    from railhunt.io.output import json_ready
-
-    return json.dumps(json_ready(data), indent=2)
-
-
 def _cmd_frf(args) -> int:
+    """frequency response from the track alignment (wheelbase filter included)"""
+    import numpy as np
+
     from railhunt.response.frf import frequency_grid, frequency_response, output_set, refined_peaks
 
     model, params = model_and_parameters(args)
@@ -77,9 +80,9 @@ def _cmd_frf(args) -> int:
             write_csv(tmp / "frf.csv", names, cols)
             write_json(tmp / "frf.json", _frf_dict(result, peaks))
             plot_frf(result, tmp / "frf", f"{model.name}: FRF from the track alignment at {args.speed:g} m/s")
-            written = [str(args.out) + "/" + p.name for p in sorted(tmp.iterdir())]
+            written = files_in(args.out, tmp)
     if args.json:
-        print(_dumps({**_frf_dict(result, peaks), "files": written}))
+        print_json({**_frf_dict(result, peaks), "files": [str(p) for p in written]}, indent=2)
         return 0
     print(
         f"{model.name}: frequency response from the alignment at {args.speed:g} m/s ({result.method}), "
@@ -88,8 +91,7 @@ def _cmd_frf(args) -> int:
     for name, unit in zip(result.names, result.units):
         text = ", ".join(f"{p['magnitude']:.4g} {unit}/m at {p['frequency_hz']:.3f} Hz" for p in peaks[name])
         print(f"  {name}: peaks {text or '-'}")
-    if written:
-        print("wrote " + ", ".join(written))
+    print_written(written)
     return 0
 
 
@@ -101,6 +103,7 @@ def _frf_dict(result, peaks) -> dict:
 
 
 def _cmd_comfort(args) -> int:
+    """ride comfort: EN 12299 C_Cy and Sperling's Wz, of a signal or on track"""
     from railhunt.comfort import comfort_at, comfort_vs_speed, read_signal, signal_comfort
 
     if args.signal:
@@ -110,7 +113,7 @@ def _cmd_comfort(args) -> int:
         result = signal_comfort(t, a, method=args.weighting)
         data = {"signal": args.signal, "duration_s": float(t[-1] - t[0]), **result.to_dict()}
         if args.json:
-            print(_dumps(data))
+            print_json(data, indent=2)
             return 0
         print(f"{args.signal}: {t.size} samples, {t[-1] - t[0]:g} s")
         print(f"  Wz (Sperling, lateral) = {result.wz:.3f}")
@@ -132,7 +135,7 @@ def _cmd_comfort(args) -> int:
         if args.check is not None and result.stable:
             data["simulation"] = _simulated_check(model, params, args, spectrum, result.point)
         if args.json:
-            print(_dumps(data))
+            print_json(data, indent=2)
             return 0
         ind = result.indices
         if not result.stable:
@@ -162,15 +165,14 @@ def _cmd_comfort(args) -> int:
         with output_folder(args.out) as tmp:
             write_json(tmp / "comfort.json", curve.to_dict())
             plot_comfort_speed([curve], tmp / "comfort_speed", f"{model.name}: ride comfort on {spectrum.name}")
-            written = [str(args.out) + "/" + p.name for p in sorted(tmp.iterdir())]
+            written = files_in(args.out, tmp)
     if args.json:
-        print(_dumps({**curve.to_dict(), "files": written}))
+        print_json({**curve.to_dict(), "files": [str(p) for p in written]}, indent=2)
         return 0
     print(f"{model.name} on {spectrum.name}: speed (m/s), Wz, C_Cy (m/s^2), rms (m/s^2)")
     for v, wz, cc, rms in zip(curve.speed, curve.wz, curve.cc_y, curve.rms_acceleration):
         print(f"  {v:8.3f}  {wz:6.3f}  {cc:8.4f}  {rms:8.4f}" if math.isfinite(wz) else f"  {v:8.3f}  unstable")
-    if written:
-        print("wrote " + ", ".join(written))
+    print_written(written)
     return 0
 
 
@@ -186,16 +188,7 @@ def _simulated_check(model, params, args, spectrum, point: str) -> dict:
     return {"duration_s": args.check, "seed": args.seed, "periodic_track": True, **ind.to_dict()}
 
 
-def register(sub) -> None:
-    """Add this module's subcommands to the parser.
-
-    Parameters
-    ----------
-    sub : argparse._SubParsersAction
-        The subparsers of the ``railhunt`` parser (``add_subparsers()``).
-    """
-    p = sub.add_parser("frf", help="frequency response from the track alignment (wheelbase filter included)")
-    add_model_options(p)
+def _frf_options(p) -> None:
     p.add_argument("--speed", type=speed, required=True, help="speed, m/s or with unit")
     p.add_argument(
         "--outputs",
@@ -208,26 +201,17 @@ def register(sub) -> None:
     p.add_argument("--fmin", type=quantity("Hz", "fmin"), default=0.1, help="lowest frequency (0.1 Hz)")
     p.add_argument("--fmax", type=quantity("Hz", "fmax"), default=20.0, help="highest frequency (20 Hz)")
     p.add_argument("--n", type=int, default=1000, help="number of log-spaced frequencies (1000)")
-    p.add_argument("--out", help="write frf.csv, frf.json and frf.png/.svg into this folder")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
-    p.set_defaults(func=_cmd_frf)
+    p.add_argument("--out", metavar="DIR", help="write frf.csv, frf.json and frf.png/.svg into DIR")
 
-    p = sub.add_parser("comfort", help="ride comfort: EN 12299 C_Cy and Sperling's Wz, of a signal or on track")
-    add_model_options(p)
+
+def _comfort_options(p) -> None:
     p.add_argument(
         "--signal", metavar="FILE.csv", help="a measured lateral acceleration: CSV with header t,a (s, m/s^2)"
     )
     p.add_argument("--speed", type=speed, default=None, help="speed, m/s or with unit")
     p.add_argument("--speeds", metavar="START:STOP:STEP", help="a range of speeds, STOP included")
     p.add_argument("--track", default="erri-low", help="erri-low | erri-high | fra-1..fra-6 | PSD FILE.csv (erri-low)")
-    p.add_argument(
-        "--band",
-        type=quantity("m", "band"),
-        nargs=2,
-        default=[3.0, 80.0],
-        metavar=("LMIN", "LMAX"),
-        help="wavelength band of the track spectrum, m (3 80)",
-    )
+    add_band_option(p, "the track spectrum")
     p.add_argument(
         "--weighting",
         choices=("filter", "fft"),
@@ -242,6 +226,10 @@ def register(sub) -> None:
         help="with --speed: also simulate DURATION s on a periodic random track of the spectrum and report its indices",
     )
     p.add_argument("--seed", type=int, default=0, help="random phases of --check (0)")
-    p.add_argument("--out", help="with --speeds: write comfort.json and comfort_speed.png/.svg into this folder")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
-    p.set_defaults(func=_cmd_comfort)
+    p.add_argument("--out", metavar="DIR", help="with --speeds: write comfort.json and comfort_speed.png/.svg into DIR")
+
+
+COMMANDS = (
+    Command("frf", _cmd_frf, _frf_options, json="print the result as JSON"),
+    Command("comfort", _cmd_comfort, _comfort_options, json="print the result as JSON"),
+)

@@ -4,13 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from railhunt.commands.common import (
-    add_model_options,
-    add_output_options,
-    model_and_parameters,
-)
+from railhunt.commands.command import Command
+from railhunt.commands.common import model_and_parameters
 
-__all__ = ["register"]
+__all__ = ["COMMANDS"]
 
 
 def _rebuild_argv(args) -> list[str]:
@@ -23,14 +20,18 @@ def _rebuild_argv(args) -> list[str]:
     argv += [f"--set={a}" for a in args.overrides]
     if getattr(args, "payload", 0.0):
         argv += ["--payload", f"{args.payload:.10g}kg"]
-    return argv + ["--out", str(args.out)] + (["--quick"] if args.quick else [])
+    argv += ["--out", str(args.out)] + (["--quick"] if args.quick else [])
+    return argv + (["--nonlinear", args.nonlinear] if args.nonlinear else [])
 
 
 def _cmd_report(args) -> int:
+    """the reproduction report: every claim of the paper beside the model"""
     from railhunt.reproduction.report import build_report, command_line
 
     model, params = model_and_parameters(args)
-    report = build_report(model, params, args.out, quick=args.quick, command=command_line(_rebuild_argv(args)))
+    report = build_report(
+        model, params, args.out, quick=args.quick, nonlinear=args.nonlinear, command=command_line(_rebuild_argv(args))
+    )
     print(f"report: {report.html}")
     print(f"        {report.markdown} (figures in {Path(args.out) / 'figures'})")
     counts = {v: sum(c.verdict == v for c in report.claims) for v in ("agrees", "differs", "cannot be checked")}
@@ -41,16 +42,23 @@ def _cmd_report(args) -> int:
     return 0
 
 
-def register(sub) -> None:
-    """Add this module's subcommands to the parser.
+def _report_options(p) -> None:
+    p.add_argument("--quick", action="store_true", help="coarser grids and shorter runs, no nonlinear hunting (tests)")
+    p.add_argument(
+        "--nonlinear",
+        choices=("full", "fast", "off"),
+        default=None,
+        help="nonlinear hunting: both contacts' continuations (full, the default without --quick), all but the "
+        "S1002/60E1 continuation (fast), or none (off, the default with --quick)",
+    )
 
-    Parameters
-    ----------
-    sub : argparse._SubParsersAction
-        The subparsers of the ``railhunt`` parser (``add_subparsers()``).
-    """
-    p = sub.add_parser("report", help="the reproduction report: every claim of the paper beside the model")
-    add_model_options(p)
-    add_output_options(p, "out/report")
-    p.add_argument("--quick", action="store_true", help="coarser grids and shorter runs (for tests)")
-    p.set_defaults(func=_cmd_report)
+
+COMMANDS = (
+    Command(
+        "report",
+        _cmd_report,
+        _report_options,
+        out="out/report",
+        json=None,
+    ),
+)

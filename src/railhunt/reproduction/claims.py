@@ -17,7 +17,17 @@ from railhunt.model.units import format_quantity as _q
 from railhunt.reproduction import paper
 from railhunt.studies.study import StudyResult, study
 
-__all__ = ["Claim", "PaperStudy", "paper_studies", "study_claims", "judge", "judge_calibration", "TYPICAL", "VERDICTS"]
+__all__ = [
+    "Claim",
+    "PaperStudy",
+    "paper_studies",
+    "study_claims",
+    "judge",
+    "judge_calibration",
+    "judge_nonlinear",
+    "TYPICAL",
+    "VERDICTS",
+]
 
 #: The verdicts a claim can get.
 VERDICTS = ("agrees", "differs", "cannot be checked")
@@ -312,3 +322,29 @@ def judge(ev) -> list[Claim]:
     linear = "railhunt's model is linear (Kalker's linear creep, no flange contact)"
     rows.append(_row("sec7-nonlinear", "-", "-", VERDICTS[2], linear))
     return rows
+
+
+def judge_nonlinear(claims: list[Claim], hunting) -> list[Claim]:
+    """``claims`` with section 7's "linear above non-linear" judged on the computed nonlinear hunting.
+
+    Parameters
+    ----------
+    claims : list of Claim
+        From :func:`judge` (where the claim cannot be checked on the linear model).
+    hunting : sequence of ContactHunting
+        From :func:`railhunt.reproduction.hunting.gather_hunting`; empty leaves ``claims`` as they are.
+
+    Returns
+    -------
+    list of Claim
+        The same rows; ``sec7-nonlinear`` agrees when every contact's nonlinear critical speed is below its Hopf point.
+    """
+    pairs = [(h.contact, h.hopf_speed, h.nonlinear_critical_speed, h.basis) for h in hunting]
+    if not pairs or not all(lin and nl for _, lin, nl, _ in pairs):
+        return list(claims)
+    below = all(nl < lin for _, lin, nl, _ in pairs)
+    text = "; ".join(f"{c}: {nl:.2f} m/s ({basis}) against {lin:.2f} m/s" for c, lin, nl, basis in pairs)
+    why = "coach17, Shen-Hedrick-Elkins creep, flange contact (the report's nonlinear hunting): Hopf point against v_nl"
+    comparison = "non-linear below linear" if below else "non-linear not below linear"
+    row = _row("sec7-nonlinear", text, comparison, VERDICTS[0] if below else VERDICTS[1], why)
+    return [row if c.id == "sec7-nonlinear" else c for c in claims]
