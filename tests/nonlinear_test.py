@@ -170,6 +170,20 @@ def test_structured_jacobian_equals_central_differences(coach):
     assert np.allclose(ft, ft_ref, rtol=1e-9, atol=1e-9 * np.abs(ft_ref).max())
 
 
+def test_default_integrator_on_a_ramp_over_a_sine_track(coach):
+    """Time-dependent inputs and speed in the Rosenbrock stages: ROS34PW2 against LSODA at rtol 1e-9, SHE
+    creep, flange spring, 30 m/s falling at 1 m/s^2, sine 3 mm / 20 m (measured 1.3e-4 of the peak)."""
+    m, p = coach
+    veh = vehicle(m, p, wheelsets=wheelsets(m), creep="she", flange="spring")
+    track = SineTrack(0.003, 20.0)
+    kw = dict(disturb={"y1": 0.006}, deceleration=1.0)
+    fast = nonlinear_simulate(veh, 30.0, track, 2.0, **kw)
+    ref = nonlinear_simulate(veh, 30.0, track, 2.0, method="LSODA", rtol=1e-9, atol=1e-12, **kw)
+    u, u_ref = fast.wheelrail["u"], ref.wheelrail["u"]
+    assert np.abs(u - u_ref).max() < 2e-3 * np.abs(u_ref).max()
+    assert np.allclose(fast.speeds, ref.speeds)
+
+
 def test_unknown_integration_method(coach):
     m, p = coach
     veh = vehicle(m, p, wheelsets=wheelsets(m))

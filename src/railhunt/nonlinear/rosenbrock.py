@@ -19,6 +19,10 @@ Springer 1996, section IV.7, eq. 7.4) for x' = f(t, x):
                           + gamma_i h^2 f_t,
     x_1 = x + sum_i b_i k_i,    error estimate sum_i (b_i - bhat_i) k_i.
 
+A W-method needs neither J nor f_t exactly: f_t is the last column of the Jacobian of the autonomous
+system (t, x), so even f_t = 0 keeps the order (measured: the same error on the linear test over a
+sine track); railhunt passes the forward difference in time anyway.
+
 The step is chosen by the usual controller ``h_new = h min(5, max(0.2, 0.9 err^(-1/3)))`` on the
 root-mean-square error norm of SciPy's solve_ivp (``atol + rtol |x|``); the output at the requested
 times is the cubic Hermite interpolant of the step's end states and their derivatives (third
