@@ -76,15 +76,10 @@ class Vehicle:
         object.__setattr__(self, "_Minv_y", np.ascontiguousarray(Minv[:, wr.iy]))
         object.__setattr__(self, "_Minv_psi", np.ascontiguousarray(Minv[:, wr.ipsi]))
         object.__setattr__(self, "_n", n)
-        # the entries of the wheel-rail Jacobian: wheelset k's lateral force (row k) and yaw moment
-        # (row nw + k) against its own y, psi, y', psi' (columns of x = [q, q'])
-        nw = wr.iy.size
-        cols = np.concatenate([wr.iy, wr.ipsi, n + wr.iy, n + wr.ipsi])  # variable j of wheelset k at j*nw + k
-        k = np.arange(nw)
+        # the columns of x = [q, q'] the wheel-rail forces depend on: wheelset k's y, psi, y', psi'
+        # (variable j of wheelset k at j * n_wheelset + k)
+        cols = np.concatenate([wr.iy, wr.ipsi, n + wr.iy, n + wr.ipsi])
         object.__setattr__(self, "_jac_cols", cols)
-        object.__setattr__(self, "_jac_rows", np.concatenate([np.tile(k, 4), np.tile(nw + k, 4)]))
-        object.__setattr__(self, "_jac_at", np.tile(np.arange(4 * nw), 2))
-        object.__setattr__(self, "_Mw", np.hstack([self._Minv_y, self._Minv_psi]))
         J0 = np.zeros((2 * n, 2 * n))
         J0[:n, n:] = np.eye(n)
         J0[n:] = self._A
@@ -141,7 +136,6 @@ class Vehicle:
         """
         n = self._n
         wr = self.wheelrail
-        nw = wr.iy.size
         rows = 6 if later is not None else 5
         X = np.repeat(x[None, :], rows, axis=0)
         steps = np.array([h, 0.1 * h, h * v, 0.1 * h * v])
@@ -159,20 +153,20 @@ class Vehicle:
             V = np.full(rows, float(v))
             V[5] = later[2]
         lat, yaw = wr.state_forces(X, E, V)  # (rows, nw)
-        F = np.concatenate([lat, yaw], axis=1)
-        dF = (F[1:5] - F[0]) / steps[:, None]  # (4, 2 nw): d force_i / d variable j of the same wheelset
-        G = np.zeros((2 * nw, 4 * nw))  # the nonzero columns of the force Jacobian, in the order of _jac_cols
-        G[self._jac_rows, self._jac_at] = np.concatenate([dF[:, :nw].ravel(), dF[:, nw:].ravel()])
-        Mw = self._Mw
+        My, Mp = self._Minv_y, self._Minv_psi
+        # d x''/d (variable j of wheelset k) = M^-1 [e_y(k) d lat_k + e_psi(k) d yaw_k], j*nw + k as in _jac_cols
+        dlat = (lat[1:5] - lat[0]) / steps[:, None]
+        dyaw = (yaw[1:5] - yaw[0]) / steps[:, None]
+        cols = My[:, None, :] * dlat + Mp[:, None, :] * dyaw  # (n, 4, nw)
         J = self._J0.copy()
-        J[n:, self._jac_cols] += Mw @ G
+        J[n:, self._jac_cols] += cols.reshape(n, -1)
         f0 = np.empty(2 * n)
         f0[:n] = x[n:]
-        f0[n:] = self._A @ x + Mw @ F[0]
+        f0[n:] = self._A @ x + My @ lat[0] + Mp @ yaw[0]
         ft = None
         if later is not None:
             ft = np.zeros(2 * n)
-            ft[n:] = Mw @ (F[5] - F[0]) / later[0]
+            ft[n:] = (My @ (lat[5] - lat[0]) + Mp @ (yaw[5] - yaw[0])) / later[0]
         return f0, J, ft
 
 
