@@ -65,6 +65,9 @@ def test_dense_output_and_step_control():
     assert stats["steps"] < t.size  # several outputs per step
 
 
-def test_bad_tolerance():
+def test_bad_tolerance_and_step():
+    x0, t = np.array([2.0, 0.0]), np.array([1.0])
     with pytest.raises(RailhuntError, match="tolerances must be positive"):
-        rosenbrock(vdp, vdp_linearise(1.0), 1.0, np.array([2.0, 0.0]), np.array([1.0]), rtol=0.0)
+        rosenbrock(vdp, vdp_linearise(1.0), 1.0, x0, t, rtol=0.0)
+    with pytest.raises(RailhuntError, match="steps must be positive"):
+        rosenbrock(vdp, vdp_linearise(1.0), 1.0, x0, t, max_step=-1e-3)

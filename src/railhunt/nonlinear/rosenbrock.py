@@ -132,6 +132,8 @@ def rosenbrock(
     """
     if not (rtol > 0 and atol > 0):
         raise RailhuntError(f"rosenbrock: tolerances must be positive, got rtol={rtol!r}, atol={atol!r}")
+    if not max_step > 0 or (first_step is not None and not first_step > 0):
+        raise RailhuntError(f"rosenbrock: steps must be positive, got max_step={max_step!r}, first_step={first_step!r}")
     c = ROS34PW2
     gam, alpha, gammas, b = c["gamma"], c["alpha"], c["gammas"], c["b"]
     e = b - c["bhat"]
