@@ -143,3 +143,18 @@ def test_process_pool_workers_run_on_one_blas_thread():
     if got[0] == -1:
         pytest.skip("NumPy's BLAS is not the bundled OpenBLAS")
     assert got == [1, 1]
+
+
+def test_the_lockstep_march_equals_each_design_marched_alone(coach17):
+    from railhunt.stability.adaptive import march
+    from railhunt.stability.marchmany import march_many
+
+    systems = design_systems(coach17, random_designs(coach17, 16, seed=5))
+    for system, r in zip(systems, march_many(systems, 1.0, 150.0, tol=1e-6)):
+        alone = march(system, 1.0, 150.0, tol=1e-6)
+        assert (r.status, r.speed, r.solves) == (alone.status, alone.speed, alone.solves)
+    rows = critical_rows(systems, continuation=False, tol=1e-6)  # the lockstep path of independent designs
+    for system, row in zip(systems, rows):
+        one = railhunt.critical_speed(system)
+        assert row[0] == one.status and row[4] == one.eigensolves
+        assert one.speed is None or row[1] == one.speed

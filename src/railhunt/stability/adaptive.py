@@ -80,7 +80,7 @@ class MarchResult:
         self.solves, self.confirm, self.reason = solves, confirm, reason
 
 
-def _assembler(terms):
+def assembler(terms):
     """v -> A(v) = sum_k v**k A_k for one speed, without the broadcasting of ``state_matrix``."""
     a0 = terms[0]
     rest = [(k, a) for k, a in terms.items() if k]
@@ -90,7 +90,7 @@ def _assembler(terms):
     return lambda v: a0 + sum(a * v**k for k, a in rest)
 
 
-def _eig_slopes(terms, matrix, v: float):
+def eig_slopes(terms, matrix, v: float):
     """Eigenvalues, right eigenvectors and exact slopes d lambda / dv = y^H A'(v) x / y^H x of A(v)."""
     lam, X = np.linalg.eig(matrix(v))
     try:
@@ -101,7 +101,7 @@ def _eig_slopes(terms, matrix, v: float):
     return lam, X, slope
 
 
-def _match(pred: np.ndarray, lam: np.ndarray) -> np.ndarray:
+def match(pred: np.ndarray, lam: np.ndarray) -> np.ndarray:
     """For each prediction a distinct computed eigenvalue, nearest overall (an assignment when needed)."""
     dist = np.abs(lam[None, :] - pred[:, None])
     j = np.argmin(dist, axis=1)
@@ -122,7 +122,7 @@ def _hermite(ra, rb, sa, sb, h):
     return c2, c3
 
 
-def _hermite_max(ra, rb, sa, sb, h) -> float:
+def hermite_max(ra, rb, sa, sb, h) -> float:
     """The largest interior value of the cubic with values ra, rb and slopes sa, sb on [0, h] (or -inf)."""
     c2, c3 = _hermite(ra, rb, sa, sb, h)
     # p'(x) = sa + 2 c2 x + 3 c3 x^2 = 0, in closed form
@@ -169,8 +169,8 @@ def march(system, vmin: float, vmax: float, tol: float = 1e-6, tangency: float =
     MarchResult
     """
     terms = state_terms(system)
-    matrix = _assembler(terms)
-    lam_a, X_a, s_a = _eig_slopes(terms, matrix, vmin)
+    matrix = assembler(terms)
+    lam_a, X_a, s_a = eig_slopes(terms, matrix, vmin)
     solves = 1
     if lam_a.real.max() > UNSTABLE_RATE:
         return MarchResult("unstable_at_vmin", vmin, lam_a, X_a, solves=solves)
@@ -189,7 +189,7 @@ def march(system, vmin: float, vmax: float, tol: float = 1e-6, tangency: float =
         lam_b = np.linalg.eigvals(matrix(b))
         solves += 1
         pred = lam_a + h * s_a
-        lam_m = lam_b[_match(pred, lam_b)] if np.all(np.isfinite(lam_b)) else lam_b
+        lam_m = lam_b[match(pred, lam_b)] if np.all(np.isfinite(lam_b)) else lam_b
         err = np.abs(lam_m - pred)
         d_step = np.maximum(d, lam_m.real)  # an eigenvalue that ends the step unstable: its larger distance
         if not np.all(np.isfinite(err)) or np.any(err > THETA * d_step):
@@ -204,11 +204,11 @@ def march(system, vmin: float, vmax: float, tol: float = 1e-6, tangency: float =
             f1 = (lam_m - lam_a) / h
             s_b = f1 + h * (f1 - (lam_a - prev[1]) / (a - prev[0])) / (b - prev[0])
         if lam_m.real.max() > UNSTABLE_RATE:
-            return _refine(terms, matrix, a, b, lam_a, lam_m, s_a, s_b, solves, tol)
+            return refine(terms, matrix, a, b, lam_a, lam_m, s_a, s_b, solves, tol)
         ra, rb = lam_a.real, lam_m.real
         turning = (s_a.real > 0) & (s_b.real < 0)
         for i in np.flatnonzero(turning & (np.maximum(ra, rb) > -100 * tangency)):
-            if _hermite_max(ra[i], rb[i], s_a[i].real, s_b[i].real, h) > -tangency:
+            if hermite_max(ra[i], rb[i], s_a[i].real, s_b[i].real, h) > -tangency:
                 return MarchResult("confirm", b, solves=solves, confirm=True, reason="a near-tangency")
         if b >= vmax:
             return MarchResult("stable", None, solves=solves)
@@ -218,7 +218,7 @@ def march(system, vmin: float, vmax: float, tol: float = 1e-6, tangency: float =
         h = h * min(GROW, max(0.3, 0.9 * grow))
 
 
-def _refine(terms, matrix, lo: float, hi: float, lam_lo, lam_hi, s_lo, s_hi, solves: int, tol: float) -> MarchResult:
+def refine(terms, matrix, lo: float, hi: float, lam_lo, lam_hi, s_lo, s_hi, solves: int, tol: float) -> MarchResult:
     """The crossing inside the sign-checked bracket [lo, hi] by safeguarded secant steps on eigenvalues only.
 
     f(v) is the largest real part among the eigenvalues that are unstable at ``hi`` or at any
@@ -247,7 +247,7 @@ def _refine(terms, matrix, lo: float, hi: float, lam_lo, lam_hi, s_lo, s_hi, sol
         lam_v = np.linalg.eigvals(matrix(v))
         solves += 1
         w = (v - lo) / (hi - lo)
-        lam_v = lam_v[_match(lam_lo + w * (lam_hi - lam_lo), lam_v)]
+        lam_v = lam_v[match(lam_lo + w * (lam_hi - lam_lo), lam_v)]
         pick |= lam_v.real > UNSTABLE_RATE
         f = lam_v.real[pick].max()
         if f > 0:

@@ -1,0 +1,159 @@
+"""The adaptive march of :mod:`railhunt.stability.adaptive` for many designs at once, in lockstep.
+
+Every design of a batch of the paper's class (A(v) = A0 + A1 / v, the same order) marches with the
+same rules and numbers as :func:`railhunt.stability.adaptive.march` (the argument for why a step
+never passes over a window is that module's): one eigen-decomposition of the whole stack at vmin,
+then at each round the eigenvalues of every still-marching design at its own next speed in one
+call, the matching, error test, step control and slopes done on arrays. A design whose step ends
+unstable is refined alone (:func:`railhunt.stability.adaptive.refine`). What it saves is Python's
+overhead per step, about half the time of a march of a 34-state model.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from railhunt.stability import adaptive as ad
+from railhunt.stability.modes import UNSTABLE_RATE
+from railhunt.stability.speedpoly import state_terms
+
+__all__ = ["march_many"]
+
+
+def _plain(terms_list) -> bool:
+    shapes = {t[0].shape for t in terms_list}
+    return len(shapes) == 1 and all(sorted(t) == [-1, 0] for t in terms_list)
+
+
+def march_many(systems, vmin: float, vmax: float, tol: float = 1e-6, tangency: float = 1e-3) -> list:
+    """:func:`railhunt.stability.adaptive.march` of each system, computed in lockstep.
+
+    Parameters
+    ----------
+    systems : sequence of LinearSystem or DesignSystem
+        The systems; batched when all are A0 + A1 / v of one order, else marched one by one.
+    vmin, vmax : float
+        Speed range, m/s (checked by the caller).
+    tol : float
+        Accuracy of the crossing speeds, m/s.
+    tangency : float
+        1/s, as for :func:`railhunt.stability.adaptive.march`.
+
+    Returns
+    -------
+    list of MarchResult
+        One per system, in order, equal to the march of that system alone.
+    """
+    terms = [state_terms(s) for s in systems]
+    if not terms or not _plain(terms):
+        return [ad.march(s, vmin, vmax, tol, tangency) for s in systems]
+    A0 = np.stack([t[0] for t in terms])
+    A1 = np.stack([t[-1] for t in terms])
+    lam, X = np.linalg.eig(A0 + A1 * (1.0 / vmin))
+    try:
+        Xi = np.linalg.inv(X)
+    except np.linalg.LinAlgError:  # a defective eigenvalue somewhere: each design alone
+        return [ad.march(s, vmin, vmax, tol, tangency) for s in systems]
+    s_a = np.einsum("dij,dji->di", Xi, (-1 * A1 * vmin ** (-2)) @ X)
+    N = len(systems)
+    out: list = [None] * N
+    solves = np.ones(N, dtype=int)
+    h_min = 1e-7 * (vmax - vmin)
+    d = np.maximum(np.abs(lam.real), ad.D_MIN)
+    h = np.min(np.sqrt(ad.THETA * d * vmin / np.maximum(np.abs(s_a), 1e-300)), axis=1)
+    h = np.minimum(np.maximum(h, 1e3 * h_min), vmax - vmin)
+    a = np.full(N, vmin)
+    lam_a, prev_v, prev_lam, has_prev = lam, np.zeros(N), np.zeros_like(lam), np.zeros(N, dtype=bool)
+    for i in np.flatnonzero(lam.real.max(axis=1) > UNSTABLE_RATE):
+        out[i] = ad.MarchResult("unstable_at_vmin", vmin, lam[i], X[i], solves=1)
+    idx = np.flatnonzero(lam.real.max(axis=1) <= UNSTABLE_RATE)
+    while idx.size:
+        la, sa, ha = lam_a[idx], s_a[idx], h[idx]
+        ahead = (sa.real > 0) & (la.real < -ad.D_MIN)  # land a little past the first predicted crossing
+        first = np.where(ahead, -la.real / np.where(ahead, sa.real, 1.0), np.inf).min(axis=1)
+        ha = np.where(ahead.any(axis=1), np.minimum(ha, np.maximum(ad.LAND * first, 1e3 * h_min)), ha)
+        b = np.minimum(a[idx] + ha, vmax)
+        ha = b - a[idx]
+        lam_b = np.linalg.eigvals(A0[idx] + A1[idx] * (1.0 / b)[:, None, None])
+        solves[idx] += 1
+        pred = la + ha[:, None] * sa
+        lam_m = _matched(pred, lam_b)
+        err = np.abs(lam_m - pred)
+        d_step = np.maximum(d[idx], lam_m.real)
+        finite = np.isfinite(err).all(axis=1)
+        with np.errstate(invalid="ignore"):
+            rejected = ~finite | (err > ad.THETA * d_step).any(axis=1)
+        f1 = (lam_m - la) / ha[:, None]
+        pv = prev_v[idx]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            parabola = f1 + ha[:, None] * (f1 - (la - prev_lam[idx]) / (a[idx] - pv)[:, None]) / (b - pv)[:, None]
+        s_b = np.where(has_prev[idx][:, None], parabola, 2.0 * (lam_m - la) / ha[:, None] - sa)
+        # rejected steps are cut (or handed to the exact search below h_min)
+        small = rejected & (ha <= 1.001 * h_min)
+        for r in np.flatnonzero(small):
+            out[idx[r]] = ad.MarchResult(
+                "confirm", a[idx[r]], solves=int(solves[idx[r]]), confirm=True, reason="the step fell below h_min"
+            )
+        cut = rejected & ~small
+        if cut.any():
+            with np.errstate(divide="ignore", invalid="ignore"):
+                ratio = np.where(
+                    finite[cut], np.min(ad.THETA * d_step[cut] / np.maximum(err[cut], 1e-300), axis=1), 0.0
+                )
+            h[idx[cut]] = np.maximum(h_min, ha[cut] * np.minimum(0.5, np.maximum(0.1, 0.9 * np.sqrt(ratio))))
+        # accepted steps: the ones that end unstable, near a tangency or at vmax are finished one by one
+        ok = ~rejected
+        ra, rb = la.real, lam_m.real
+        near = (sa.real > 0) & (s_b.real < 0) & (np.maximum(ra, rb) > -100 * tangency)
+        special = ok & ((rb.max(axis=1) > UNSTABLE_RATE) | near.any(axis=1) | (b >= vmax))
+        for r in np.flatnonzero(special):
+            i = idx[r]
+            out[i] = _after_step(
+                terms[i], a[i], b[r], ha[r], la[r], lam_m[r], sa[r], s_b[r], solves[i], vmax, tol, tangency
+            )
+        on = ok & ~special
+        for r in np.flatnonzero(special):
+            if out[idx[r]] is None:
+                on[r] = True
+        if on.any():
+            i, e = idx[on], err[on]
+            grow = np.min(np.sqrt(ad.THETA * d[i] / np.maximum(e, 1e-300 + 1e-12 * ad.THETA * d[i])), axis=1)
+            prev_v[i], prev_lam[i], has_prev[i] = a[i], lam_a[i], True
+            a[i], lam_a[i], s_a[i] = b[on], lam_m[on], s_b[on]
+            d[i] = np.maximum(np.abs(lam_a[i].real), ad.D_MIN)
+            h[i] = ha[on] * np.minimum(ad.GROW, np.maximum(0.3, 0.9 * grow))
+        going = idx[cut | on]
+        idx = going
+    return out
+
+
+def _matched(pred: np.ndarray, lam: np.ndarray) -> np.ndarray:
+    """Each row's computed eigenvalues reordered to its predictions (as the march's matching)."""
+    dist = np.abs(lam[:, None, :] - pred[:, :, None])
+    j = dist.argmin(axis=2)
+    js = np.sort(j, axis=1)
+    clash = np.flatnonzero((js[:, 1:] == js[:, :-1]).any(axis=1))
+    if clash.size:
+        from scipy.optimize import linear_sum_assignment  # repeated eigenvalues (symmetric axles): assign
+
+        for k in clash:
+            if np.all(np.isfinite(lam[k])):
+                rows, cols = linear_sum_assignment(dist[k])
+                j[k, rows] = cols
+            else:
+                j[k] = np.arange(j.shape[1])
+    return np.take_along_axis(lam, j, axis=1)
+
+
+def _after_step(terms, a, b, h, lam_a, lam_m, s_a, s_b, solves, vmax, tol, tangency):
+    """An accepted step's outcome: refined crossing, confirmation, stable at vmax, or None to go on."""
+    if lam_m.real.max() > UNSTABLE_RATE:
+        return ad.refine(terms, ad.assembler(terms), a, b, lam_a, lam_m, s_a, s_b, int(solves), tol)
+    ra, rb = lam_a.real, lam_m.real
+    turning = (s_a.real > 0) & (s_b.real < 0)
+    for k in np.flatnonzero(turning & (np.maximum(ra, rb) > -100 * tangency)):
+        if ad.hermite_max(ra[k], rb[k], s_a[k].real, s_b[k].real, h) > -tangency:
+            return ad.MarchResult("confirm", b, solves=int(solves), confirm=True, reason="a near-tangency")
+    if b >= vmax:
+        return ad.MarchResult("stable", None, solves=int(solves))
+    return None
