@@ -1,7 +1,8 @@
 """The speed goals of the critical-speed work, each measured in one run and printed beside its goal.
 
 Unit: one ``numpy.linalg.eigvals`` of coach17's 34 x 34 A(v) at 50 m/s, on one BLAS thread
-(``bench.py`` pins the thread count before NumPy is imported). Wall-clock rows (start-up, the
+(``bench.py`` pins the thread count before NumPy is imported), timed just before and after each
+run of the measure so that each ratio belongs to one moment's load. Wall-clock rows (start-up, the
 10 000-design study, simulate, derive) are in seconds, since their goals are.
 """
 
@@ -32,6 +33,27 @@ def _median(fn, repeat: int = 5, number: int = 1) -> float:
     return statistics.median(times)
 
 
+def _ratio(fn, unit_fn, repeat: int = 7, number: int = 20) -> float:
+    """Median over ``repeat`` runs of fn's time divided by the unit's, the unit timed around each run.
+
+    On a shared machine the load changes between rows; timing ``number`` units just before and just
+    after each run of ``fn`` keeps each ratio to one moment's load.
+    """
+    ratios = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            unit_fn()
+        t1 = time.perf_counter()
+        fn()
+        t2 = time.perf_counter()
+        for _ in range(number):
+            unit_fn()
+        t3 = time.perf_counter()
+        ratios.append((t2 - t1) / ((t1 - t0 + t3 - t2) / (2 * number)))
+    return statistics.median(ratios)
+
+
 def _wall(args: list[str], repeat: int = 3) -> float:
     exe = [sys.executable, "-m", "railhunt.cli", *args]
     return _median(lambda: subprocess.run(exe, capture_output=True, check=True, cwd=ROOT), repeat=repeat)
@@ -60,32 +82,33 @@ def goals(n_designs: int = 10_000) -> list[tuple[str, str, str]]:
     unit = _median(lambda: np.linalg.eigvals(A), repeat=9, number=100)
     rows = [("unit: one eigvals of the 34x34 A(v)", f"{unit * 1e3:.3f} ms", "-")]
 
-    first = railhunt.critical_speed(system)
-    t = _median(lambda: railhunt.critical_speed(system, tol=0.01), repeat=7)
+    def eigvals():
+        return np.linalg.eigvals(A)
+
+    first = railhunt.critical_speed(system, tol=0.01)
+    r = _ratio(lambda: railhunt.critical_speed(system, tol=0.01), eigvals, repeat=15)
     rows.append(
         (
             "first critical speed of coach17 to 0.01 m/s (adaptive)",
-            f"{t / unit:.0f} units ({first.eigensolves} eigensolves)",
+            f"{r:.0f} units ({first.eigensolves} eigensolves)",
             "<= 30 units",
         )
     )
-    t = _median(lambda: railhunt.critical_speed(system, "sweep", step=2.0, tol=0.01), repeat=7)
-    rows.append(("  for comparison: 2 m/s sweep + Brent (can miss windows)", f"{t / unit:.0f} units", "-"))
+    r = _ratio(lambda: railhunt.critical_speed(system, "sweep", step=2.0, tol=0.01), eigvals)
+    rows.append(("  for comparison: 2 m/s sweep + Brent (can miss windows)", f"{r:.0f} units", "-"))
     found, _ = crossings(system, 1.0, 150.0)
-    t = _median(lambda: crossings(system, 1.0, 150.0), repeat=5)
-    rows.append(
-        (f"all {len(found)} crossings in [1, 150] m/s, exact (reduced)", f"{t / unit:.0f} units", "<= 200 units")
-    )
-    t = _median(lambda: crossings_qz(system, 1.0, 150.0), repeat=3)
-    rows.append(("  for comparison: the same by QZ of order 561", f"{t / unit:.0f} units", "-"))
+    r = _ratio(lambda: crossings(system, 1.0, 150.0), eigvals, repeat=9)
+    rows.append((f"all {len(found)} crossings in [1, 150] m/s, exact (reduced)", f"{r:.0f} units", "<= 200 units"))
+    r = _ratio(lambda: crossings_qz(system, 1.0, 150.0), eigvals, repeat=3)
+    rows.append(("  for comparison: the same by QZ of order 561", f"{r:.0f} units", "-"))
 
     values = np.linspace(150e3, 600e3, 100)
     res = study(model, params, "kox", values, serial=True, tol=0.01)
-    t = _median(lambda: study(model, params, "kox", values, serial=True, tol=0.01), repeat=3)
+    r = _ratio(lambda: study(model, params, "kox", values, serial=True, tol=0.01), eigvals, repeat=5)
     rows.append(
         (
             "per design in a 1-D study (100 kox values, continuation)",
-            f"{t / 100 / unit:.1f} units ({res.eigensolves / 100:.1f} eigensolves)",
+            f"{r / 100:.1f} units ({res.eigensolves / 100:.1f} eigensolves)",
             "<= 6 units",
         )
     )

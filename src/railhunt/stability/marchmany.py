@@ -6,7 +6,8 @@ never passes over a window is that module's): one eigen-decomposition of the who
 then at each round the eigenvalues of every still-marching design at its own next speed in one
 call, the matching, error test, step control and slopes done on arrays. A design whose step ends
 unstable is refined alone (:func:`railhunt.stability.adaptive.refine`). What it saves is Python's
-overhead per step, about half the time of a march of a 34-state model.
+overhead per step: 300 random coach17 designs took about two thirds of the time of the same
+marches one by one (the eigenvalue solves are then about half of the time).
 """
 
 from __future__ import annotations
