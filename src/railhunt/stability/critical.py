@@ -118,8 +118,8 @@ def critical_speed(
     step : float
         Sweep step, m/s (``"sweep"``, and the fallback when the crossing pencil is singular).
     tol : float, optional
-        Width of the final bracket, m/s (default 1e-6 for the march, 0.005 for the sweep;
-        the exact search is exact to rounding).
+        Accuracy of the speed, m/s: the final bracket, or the last secant step of the march (default 1e-6 for
+        the march, 0.005 for the sweep; the exact search is exact to rounding).
 
     Returns
     -------
