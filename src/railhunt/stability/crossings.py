@@ -101,27 +101,52 @@ def _companion(coefs: list[np.ndarray]) -> np.ndarray:
     return out
 
 
-def _factor_at(terms, vmin: float, vmax: float, matrix):
-    """LU of matrix(A(v0)) at a v0 in the range where it is well conditioned; None when it is singular everywhere."""
+def _factor_at(terms, vmin: float, vmax: float, matrix, last=None):
+    """LU of matrix(A(v0)) at a v0 in the range where it is well conditioned; None when it is singular everywhere.
+
+    With ``last``, those columns are moved to the end before factoring (:func:`_inverse_block`).
+    """
     from scipy.linalg import lapack, lu_factor
 
     v_mid = math.sqrt(vmin * vmax)
     for frac in (0.0, 0.137, -0.211, 0.293, -0.07):
         v0 = v_mid * math.exp(frac * math.log(vmax / vmin)) if vmax > vmin else v_mid
         B0 = matrix(state_matrix(terms, v0))
+        Bp = B0 if last is None else B0[:, np.concatenate([np.setdiff1d(np.arange(B0.shape[1]), last), last])]
         with warnings.catch_warnings():  # a singular B0 is detected by its condition number below
             warnings.simplefilter("ignore")
-            lu, piv = lu_factor(B0, check_finite=False)
+            lu, piv = lu_factor(Bp, check_finite=False)
         rcond, _ = lapack.dgecon(lu, np.abs(B0).sum(axis=0).max(), norm="1")
         if rcond > 1e-11:
             return v0, B0, (lu, piv)
     return None
 
 
+def _inverse_block(lu, R: np.ndarray, C: np.ndarray) -> np.ndarray:
+    """(B0^-1)[C, R] from the LU (partial pivoting) of B0 with the columns C moved last.
+
+    With P B0[:, order] = L U, the last |C| unknowns of B0[:, order] x = e_r are U_CC^-1 times the last
+    |C| entries of L^-1 P e_r, which vanishes above the first row P sends an e_r to: only the trailing
+    part of the forward substitution and a |C| x |C| back substitution are done.
+    """
+    from scipy.linalg import solve_triangular
+
+    lu, piv = lu
+    N, m = lu.shape[0], C.size
+    perm = np.arange(N)  # the row interchanges as one permutation: (P b)[i] = b[perm[i]]
+    for i, p in enumerate(piv):
+        perm[i], perm[p] = perm[p], perm[i]
+    where = np.empty(N, dtype=int)
+    where[perm] = np.arange(N)  # row of P b that holds b[r]
+    start = int(min(where[R].min(), N - m))
+    rhs = np.zeros((N - start, R.size))
+    rhs[where[R] - start, np.arange(R.size)] = 1.0
+    y = solve_triangular(lu[start:, start:], rhs, lower=True, unit_diagonal=True, check_finite=False)
+    return solve_triangular(lu[N - m :, N - m :], y[N - m - start :], lower=False, check_finite=False)
+
+
 def _candidates_reduced(terms, vmin: float, vmax: float) -> tuple[np.ndarray, int]:
     """Speeds u = 1/v with det(2A(v) (.) I) = 0 from the reduced companion; and the orders solved."""
-    from scipy.linalg import lu_solve
-
     n = next(iter(terms.values())).shape[0]
     dep = {k: a for k, a in terms.items() if k}
     if not dep:
@@ -129,7 +154,7 @@ def _candidates_reduced(terms, vmin: float, vmax: float) -> tuple[np.ndarray, in
     rows = np.any([np.any(a != 0, axis=1) for a in dep.values()], axis=0)
     cols = np.any([np.any(a != 0, axis=0) for a in dep.values()], axis=0)
     R, C = pairs_touching(rows, n), pairs_touching(cols, n)
-    found = _factor_at(terms, vmin, vmax, bialternate_sum)
+    found = _factor_at(terms, vmin, vmax, bialternate_sum, last=C)
     if found is None:
         raise SingularPencilError(
             "the crossing pencil det(2A(v) (.) I) vanishes at every speed (two eigenvalues of A(v) sum to zero at "
@@ -137,9 +162,7 @@ def _candidates_reduced(terms, vmin: float, vmax: float) -> tuple[np.ndarray, in
         )
     v0, B0, lu = found
     u0 = 1.0 / v0
-    rhs = np.zeros((B0.shape[0], R.size))
-    rhs[R, np.arange(R.size)] = 1.0
-    W = lu_solve(lu, rhs, check_finite=False)[C]  # (B0^-1)[C, R]
+    W = _inverse_block(lu, R, C)  # (B0^-1)[C, R]
     b = max(0, max(terms))
     D = b - min(0, min(terms))
     m = C.size
