@@ -44,7 +44,7 @@ def fake(monkeypatch):
     def vehicle(model, params, *, contact, flange, creep, friction):
         name = "conical" if contact == "conical" else "S1002/60E1"
         assert (flange, creep, friction) == ({"conical": "spring"}.get(name, "geometry"), "she", 0.3)
-        iy = np.array([model.coordinates.index("y1")])
+        iy = np.array([model.coordinates.index(c) for c in ("y1", "y2", "y3", "y4")])
         return types.SimpleNamespace(name=name, wheelrail=types.SimpleNamespace(iy=iy))
 
     def continuation(veh, **settings):
@@ -57,7 +57,8 @@ def fake(monkeypatch):
         centred = (CyclePoint(20.0, 0.0, None, True, "centred"), CyclePoint(40.0, 0.0, None, False, "centred"))
         return NonlinearCriticalSpeed("continuation", HOPF[veh.name], FOLD[veh.name], cycles + centred, {}, settings)
 
-    def ramp(veh, vstart, vend, rate, *, method):
+    def ramp(veh, vstart, vend, rate, *, settle, disturbance, method):
+        assert sorted(disturbance) == ["y1", "y2"]  # started on the hunting cycle of the leading bogie
         calls["ramp"].append((veh.name, vstart, vend, rate))
         data = {"speed": np.array([vstart, RAMP[veh.name], vend]), "amplitude": np.array([3e-3, 1e-3, 1e-4])}
         settings = {"vstart": vstart, "vend": vend, "rate": rate}

@@ -7,10 +7,10 @@ ramp (:func:`railhunt.nonlinear.ramp`) and the EN 14363 instability criteria
 (:func:`railhunt.nonlinear.assess`) of runs at 0.9 and 1.1 times the nonlinear critical speed.
 
 The settings are coarse but stated (:data:`CONTINUATION`, :data:`RAMPS`, :data:`ASSESSMENT`): a
-continuation in 2.5 m/s steps bisected three times knows the fold to 0.31 m/s; a ramp at 0.5 m/s^2
-lags the fold (the README's "Nonlinear hunting" measures 0.05 m/s^2 against it). ``mode`` chooses what
-is computed: ``"full"`` everything, ``"fast"`` all but the S1002 continuation (its fold is then not
-shown, and the assessment speeds are the ramp's), ``"off"`` nothing.
+continuation in 2.5 m/s steps bisected three times knows the fold to 0.31 m/s; the ramps are slow
+(0.05 m/s^2), as a fast one lags the fold (the README's "Nonlinear hunting" measures a 0.5 m/s^2 one).
+``mode`` chooses what is computed: ``"full"`` everything, ``"fast"`` all but the S1002 continuation
+(its fold is then not shown, and the assessment speeds are the ramp's), ``"off"`` nothing.
 """
 
 from __future__ import annotations
@@ -33,6 +33,7 @@ __all__ = [
     "CONTACTS",
     "CONTINUATION",
     "RAMPS",
+    "RAMP_DISTURBANCE",
     "ASSESSMENT",
     "VEHICLE",
 ]
@@ -47,22 +48,29 @@ CONTACTS = {
 #: The creep law and friction of both (model creep coefficients, chi = 190).
 VEHICLE = {"creep": "she", "friction": 0.3}
 #: Continuation down from 32.5 m/s in 2.5 m/s steps, bisected 3 times; each speed in 1.5 s windows (at most 5).
+#: A motion of the leading wheelset under ``floor`` (1.5 mm) counts as no hunting: on S1002/60E1 a small
+#: cycle of 0.9-1.4 mm coexists with the hunting cycle (3-3.5 mm, flange contact) below its fold.
 CONTINUATION = {
-    "vmin": 12.5,
+    "vmin": 17.5,
     "vmax": 32.5,
     "step": 2.5,
     "refine": 3,
     "window": 1.5,
     "max_windows": 5,
     "tol": 0.03,
-    "floor": 2e-4,
+    "floor": 1.5e-3,
     "method": "ROS34PW2",
 }
-#: Deceleration ramps (m/s, m/s^2), from 4 s at the start speed after 6 mm of the leading wheelset.
+#: Slow deceleration ramps (m/s, m/s^2) started on the hunting cycle: ``settle`` s at the start speed
+#: after 6 mm of both wheelsets of the leading bogie (from wheelset 1 alone the S1002 run settles on the
+#: small cycle), then the deceleration; the reported speed is where the leading wheelset's amplitude
+#: falls below half its settled value.
 RAMPS = {
-    "conical": {"vstart": 30.0, "vend": 15.0, "rate": 0.5},
-    "S1002/60E1": {"vstart": 30.0, "vend": 20.0, "rate": 0.5},
+    "conical": {"vstart": 25.0, "vend": 21.0, "rate": 0.05, "settle": 5.0},
+    "S1002/60E1": {"vstart": 29.5, "vend": 27.0, "rate": 0.05, "settle": 5.0},
 }
+#: The initial displacement of the ramps (both wheelsets of the leading bogie), m.
+RAMP_DISTURBANCE = 0.006
 #: EN 14363 runs: speeds as factors of the nonlinear critical speed, 8 s from 6 mm, perfect track.
 ASSESSMENT = {"factors": (0.9, 1.1), "duration": 8.0, "dt": 2e-3, "disturbance": 0.006}
 
@@ -117,7 +125,16 @@ def _one(model, params, contact: str, table, with_continuation: bool) -> Contact
     v_hopf = hopf_speed(veh, 1.0, 1.5 * CONTINUATION["vmax"])
     cont = continuation(veh, **CONTINUATION) if with_continuation else None
     r = RAMPS[contact]
-    rmp = ramp(veh, r["vstart"], r["vend"], r["rate"], method=CONTINUATION["method"])
+    lead_bogie = [model.coordinates[int(i)] for i in veh.wheelrail.iy[:2]]
+    rmp = ramp(
+        veh,
+        r["vstart"],
+        r["vend"],
+        r["rate"],
+        settle=r["settle"],
+        disturbance={name: RAMP_DISTURBANCE for name in lead_bogie},
+        method=CONTINUATION["method"],
+    )
     basis = "continuation" if cont is not None and cont.nonlinear_critical_speed else "ramp"
     v_nl = (cont if basis == "continuation" else rmp).nonlinear_critical_speed
     runs = []

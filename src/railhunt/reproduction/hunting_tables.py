@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from railhunt.reproduction.hunting import ASSESSMENT, CONTACTS, CONTINUATION, ContactHunting
+from railhunt.reproduction.hunting import ASSESSMENT, CONTACTS, CONTINUATION, RAMP_DISTURBANCE, ContactHunting
 
 __all__ = ["hunting_sections", "draw_hunting"]
 
@@ -97,14 +97,15 @@ def hunting_sections(results) -> list[dict]:
         "centred running's loss of stability (eigenvalues of the Jacobian at the centre). Continuation: from "
         f"{c['vmax']:g} m/s down in {c['step']:g} m/s steps, each speed in {c['window']:g} s windows (at most "
         f"{c['max_windows']}) until two agree within {c['tol'] * 100:g} %, the fold bisected {c['refine']} times "
-        f"(to {c['step'] / 2 ** c['refine']:.2f} m/s). Ramp: 4 s at the start speed from 6 mm of the leading "
-        "wheelset, then the deceleration; a ramp this fast lags the fold (the oscillation dies out after it). "
-        "The two methods ask different questions: the ramp reports where the leading wheelset's peaks fall "
-        "below half their amplitude at the start (the collapse of the large cycle), the continuation the lowest "
-        f"speed at which a motion above {c['floor'] * 1e3:g} mm neither settles to zero nor decays steadily "
-        "within its windows, so a small-amplitude cycle (or a slow decay) below the large cycle's collapse puts "
-        "the fold lower than the ramp. Coarse but honest settings: the README's section 'Nonlinear hunting' "
-        "gives finer ones."
+        f"(to {c['step'] / 2 ** c['refine']:.2f} m/s). Ramp: settled at the start speed from "
+        f"{RAMP_DISTURBANCE * 1e3:g} mm of both wheelsets of the leading bogie (on the hunting cycle), then a slow "
+        "deceleration (a fast one lags the fold: the oscillation dies out after it). "
+        "The ramp reports where the leading wheelset's peaks fall below half their settled amplitude (the "
+        "collapse of the hunting cycle), the continuation the lowest speed at which a motion of the leading "
+        f"wheelset above {c['floor'] * 1e3:g} mm neither settles to zero nor decays steadily within its windows "
+        "(a smaller motion counts as no hunting: on S1002/60E1 a small cycle of about 1 mm coexists with the "
+        "hunting cycle below its fold). Coarse but honest settings: the README's section 'Nonlinear hunting' "
+        "gives finer ones and the measured lag of a 0.5 m/s^2 ramp."
     )
     sections = [
         {
