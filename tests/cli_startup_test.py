@@ -62,6 +62,10 @@ def test_the_cli_names_of_methods_and_the_map_limit_are_the_library_ones():
 
     assert CRITICAL_SPEED_METHODS == METHODS
     assert MAP_LIMIT == LIBRARY_LIMIT
+    from railhunt.commands.nonlinear import INTEGRATORS
+    from railhunt.nonlinear.simulate import METHODS as NONLINEAR_METHODS
+
+    assert INTEGRATORS == NONLINEAR_METHODS
 
 
 def test_critical_speed_without_contact_loads_no_figures_contact_or_workers():

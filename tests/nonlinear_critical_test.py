@@ -76,11 +76,10 @@ def test_no_limit_cycle_below_linear_critical_speed_with_linear_contact(wheelset
 
 
 @pytest.mark.slow
-@pytest.mark.long
 def test_ramp_and_continuation_agree_on_coach17_conical():
     """Coach17, conical wheels, SHE creep, flange spring: a slow ramp and the continuation find the same fold.
 
-    (About 4 minutes on a loaded 2-core machine. Measured: continuation 23.13 m/s, ramp at 0.05 m/s^2
+    (About 14 s with the ROS34PW2 integrator. Measured: continuation 23.13 m/s, ramp at 0.05 m/s^2
     22.88 m/s; a ramp at 0.5 m/s^2 lags to 18.3 m/s, the cycle of this coach decays slowly below the fold.)
     """
     m = railhunt.load_model("coach17")

@@ -60,7 +60,6 @@ def test_default_integrator_agrees_with_a_tight_reference(coach):
 
 
 @pytest.mark.slow
-@pytest.mark.long
 def test_ramp_and_continuation_agree_on_s1002(coach):
     """The issue's decisive test: the two methods agree on the nonlinear critical speed within 2 %.
 

@@ -111,7 +111,9 @@ def _cmd_critical(args) -> int:
     if args.method == "ramp":
         result = ramp(veh, args.vmax, args.vmin, rate=args.rate, disturbance=disturb, method=args.integrator)
     else:
-        result = continuation(veh, args.vmin, args.vmax, args.step, disturbance=disturb, method=args.integrator)
+        result = continuation(
+            veh, args.vmin, args.vmax, args.step, disturbance=disturb, method=args.integrator, floor=args.floor
+        )
     written = []
     if args.out:
         written = write_critical(result, args.out, figures=not args.no_figures, title=f"{model.name}, {args.contact}")
@@ -134,6 +136,10 @@ def _cmd_critical(args) -> int:
 
 
 _JSON = "print the result as JSON"
+#: The integrators of railhunt.nonlinear.simulate.METHODS (a copy, so that --help imports no NumPy; a test
+#: checks they are the same).
+INTEGRATORS = ("ROS34PW2", "RK45", "DOP853", "LSODA", "Radau", "BDF")
+_INTEGRATOR_HELP = "integrator: " + ", ".join(INTEGRATORS) + " (ROS34PW2, a Rosenbrock method of order 3)"
 
 
 def _contact_options(p) -> None:
@@ -158,10 +164,9 @@ def _contact_options(p) -> None:
 def _simulate_options(p) -> None:
     _contact_options(p)
     add_track_options(p, "none")
-    p.add_argument("--method", default="LSODA", help="solve_ivp method: LSODA, RK45, DOP853, Radau, BDF (LSODA)")
-    p.add_argument("--rtol", type=float, default=1e-6, help="relative tolerance (1e-6)")
+    p.add_argument("--method", default="ROS34PW2", help=_INTEGRATOR_HELP)
+    p.add_argument("--rtol", type=float, default=None, help="relative tolerance (1e-5 for ROS34PW2, else 1e-6)")
     p.add_argument("--assess", action="store_true", help="EN 14363 instability criteria of the run")
-    p.add_argument("--out", default="out/nonlinear", help="output folder (out/nonlinear)")
 
 
 def _critical_options(p) -> None:
@@ -176,7 +181,14 @@ def _critical_options(p) -> None:
         default=0.5,
         help="ramp deceleration (0.5 m/s^2; it lags the fold, slower is more accurate)",
     )
-    p.add_argument("--integrator", default="LSODA", help="solve_ivp method (LSODA)")
+    p.add_argument(
+        "--floor",
+        type=quantity("m", "floor"),
+        default=2e-4,
+        help="continuation: a motion of the leading wheelset below this counts as no hunting (0.2 mm; "
+        "1.5mm leaves out the small S1002/60E1 cycle and gives the hunting cycle's fold)",
+    )
+    p.add_argument("--integrator", default="ROS34PW2", help=_INTEGRATOR_HELP)
     p.add_argument("--out", metavar="DIR", help="write critical.json, branches.csv and the figure into DIR")
 
 
@@ -185,7 +197,7 @@ COMMANDS = (
         "nonlinear",
         help="nonlinear hunting: creep saturation, flange, limit cycles",
         subcommands=(
-            Command("simulate", _cmd_simulate, _simulate_options, json=_JSON),
+            Command("simulate", _cmd_simulate, _simulate_options, out="out/nonlinear", json=_JSON),
             Command("critical-speed", _cmd_critical, _critical_options, json=_JSON),
         ),
     ),
