@@ -158,7 +158,8 @@ def critical_rows(systems, *, method: str = "adaptive", continuation: bool = Fal
 
     vmin, vmax = options.get("vmin", 1.0), options.get("vmax", 150.0)
     tol = options.get("tol") or 1e-6
-    if not continuation and method == "adaptive" and len(systems) > 1 and _valid_range(vmin, vmax, tol):
+    valid = _valid_range(vmin, vmax, tol, options.get("step", 0.5))
+    if not continuation and method == "adaptive" and len(systems) > 1 and valid:
         return _marched_rows(systems, vmin, vmax, tol, options)
     out, prev, before = [], None, None  # the last two crossings (speed, eigenvalue)
     for system in systems:
@@ -191,9 +192,9 @@ def _row(r) -> tuple:
     return (r.status, math.nan, math.nan, "", r.eigensolves, r.method)
 
 
-def _valid_range(vmin, vmax, tol) -> bool:
+def _valid_range(vmin, vmax, tol, step) -> bool:
     try:
-        return 0 < float(vmin) < float(vmax) < math.inf and 0 < float(tol) < math.inf
+        return 0 < float(vmin) < float(vmax) < math.inf and 0 < float(tol) < math.inf and 0 < float(step) < math.inf
     except (TypeError, ValueError):
         return False  # the design-by-design path names the culprit
 
