@@ -65,10 +65,10 @@ def test_the_default_method_equals_the_exact_search_on_random_designs(coach17):
 @pytest.mark.slow
 @pytest.mark.long
 def test_the_default_method_equals_the_exact_search_on_2500_random_designs(coach17):
-    """2500 exact searches and marches: 448-710 s on the shared machine at load 10 (a few minutes alone).
+    """2500 exact searches and marches: 448-710 s on the shared machine at load 3-10 (a few minutes alone).
 
-    That run: 451 designs with an instability window that closes again, 13 confirmed by the exact
-    search at a near-tangency, 0 misses.
+    The last run (eigenvalues-only march): 451 designs with an instability window that closes again,
+    13 confirmed by the exact search at a near-tangency, 0 misses; 669 s at load 3.5.
     """
     compare_with_exact(coach17, 2500, seed=2026)
 
