@@ -10,7 +10,8 @@ was itself continued). Newton steps on Re(lambda)(v) = 0 of the eigenvalue of A_
 the predicted one (eigenvalues only; its slope y^H A'(v) x / y^H x from the right and left
 eigenvectors of that one eigenvalue by inverse iteration) find the new crossing; it is accepted when Newton
 converges within the range, the frequency moved by less than 20 %, the crossing goes unstable,
-and A_i is stable just below it (at 0.999 v) and at vmin. Anything else falls back to the
+and A_i is stable just below it (at the last Newton point when that is within 0.1 % below, else at
+0.999 v) and at vmin. Anything else falls back to the
 adaptive march. Continuation assumes that between neighbouring designs no other mode opens a
 window below the tracked crossing; a study with ``continuation=False`` marches every design.
 """
@@ -119,7 +120,7 @@ def _continue(system, v_guess: float, lam_guess: complex, lam_prev: complex, vmi
         if not slope.real > 0:
             return None
         step = -lam[k].real / slope.real
-        v += step
+        v_last, v = v, v + step
         target = lam[k] + step * slope  # the eigenvalue at the new speed, to second order
         if not vmin < v < vmax:
             return None
@@ -129,8 +130,10 @@ def _continue(system, v_guess: float, lam_guess: complex, lam_prev: complex, vmi
         return None
     if abs(target.imag - lam_prev.imag) > 0.2 * abs(lam_prev.imag):
         return None
-    below = np.linalg.eigvals(state_matrix(terms, np.array([v * 0.999, vmin]))).real.max()
-    solves += 2
+    # stable just below: at the last Newton point when it is within 0.1 % below v, else at 0.999 v; and at vmin
+    checks = [vmin] if v - 1e-3 * v <= v_last < v and lam.real.max() <= 0 else [v * 0.999, vmin]
+    below = np.linalg.eigvals(state_matrix(terms, np.array(checks))).real.max()
+    solves += len(checks)
     if below > 0:
         return None
     return v, target, x, solves
