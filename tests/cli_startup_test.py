@@ -68,13 +68,15 @@ def test_the_cli_names_of_methods_and_the_map_limit_are_the_library_ones():
     assert INTEGRATORS == NONLINEAR_METHODS
 
 
-def test_critical_speed_without_contact_loads_no_figures_contact_or_workers():
+def test_critical_speed_without_contact_loads_no_figures_contact_workers_or_scipy():
+    """coach17's symmetric axles give repeated eigenvalues at every step: the march's assignment is NumPy's."""
     code = (
         "import sys, contextlib, io\n"
         "from railhunt.cli import main\n"
         "with contextlib.redirect_stdout(io.StringIO()):\n"
-        "    assert main(['critical-speed', '--model', 'wheelset']) == 0\n"
-        "loaded = [m for m in ('matplotlib', 'pandas', 'dask', 'railhunt.contact', 'railhunt.studies.parallel',\n"
+        "    assert main(['critical-speed', '--model', 'coach17']) == 0\n"
+        "loaded = [m for m in ('scipy', 'matplotlib', 'pandas', 'dask', 'railhunt.contact',\n"
+        "                      'railhunt.studies.parallel',\n"
         "                      'railhunt.io.writers') if m in sys.modules]\n"
         "print('LOADED', loaded)\n"
     )

@@ -58,6 +58,7 @@ import math
 
 import numpy as np
 
+from railhunt.stability.assignment import linear_sum_assignment
 from railhunt.stability.eigvec import eigenvalue_slope, eigenvectors_of
 from railhunt.stability.modes import UNSTABLE_RATE, mode_from_eigenvector
 from railhunt.stability.result import CriticalSpeed, Crossing
@@ -108,8 +109,6 @@ def match(pred: np.ndarray, lam: np.ndarray) -> np.ndarray:
     j = np.argmin(dist, axis=1)
     if np.unique(j).size == j.size:
         return j
-    from scipy.optimize import linear_sum_assignment  # repeated eigenvalues (symmetric axles): assign
-
     rows, cols = linear_sum_assignment(dist)
     out = np.empty(pred.size, dtype=int)
     out[rows] = cols

@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from railhunt.stability import adaptive as ad
+from railhunt.stability.assignment import linear_sum_assignment
 from railhunt.stability.modes import UNSTABLE_RATE
 from railhunt.stability.speedpoly import state_terms
 
@@ -135,9 +136,7 @@ def _matched(pred: np.ndarray, lam: np.ndarray) -> np.ndarray:
     js = np.sort(j, axis=1)
     clash = np.flatnonzero((js[:, 1:] == js[:, :-1]).any(axis=1))
     if clash.size:
-        from scipy.optimize import linear_sum_assignment  # repeated eigenvalues (symmetric axles): assign
-
-        for k in clash:
+        for k in clash:  # repeated eigenvalues (symmetric axles): assign
             if np.all(np.isfinite(lam[k])):
                 rows, cols = linear_sum_assignment(dist[k])
                 j[k, rows] = cols

@@ -1,0 +1,73 @@
+"""The linear assignment problem in NumPy: the cheapest one-to-one matching of rows to columns.
+
+The adaptive march matches predicted eigenvalues to computed ones; with the repeated eigenvalues of
+symmetric axles the nearest-neighbour matches collide and an assignment decides. SciPy's
+``linear_sum_assignment`` would do, but importing ``scipy.optimize`` costs about 0.3 s, more than a
+whole critical-speed search; this is the shortest-augmenting-path Hungarian method with potentials
+(Kuhn 1955, Munkres 1957; the O(n^2 m) form of Jonker & Volgenant, Computing 38, 1987), one row
+added at a time, each inner step vectorised over the columns.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["linear_sum_assignment"]
+
+
+def linear_sum_assignment(cost) -> tuple[np.ndarray, np.ndarray]:
+    """Rows and the columns assigned to them that minimise the summed cost (every row, distinct columns).
+
+    Parameters
+    ----------
+    cost : array_like
+        Finite cost matrix, n x m with n <= m (transpose a tall one).
+
+    Returns
+    -------
+    rows, cols : numpy.ndarray
+        ``rows = arange(n)`` and ``cols[i]``, the column of row i; ``cost[rows, cols].sum()`` is least.
+
+    Examples
+    --------
+    >>> linear_sum_assignment([[4.0, 1.0, 3.0], [2.0, 0.0, 5.0], [3.0, 2.0, 2.0]])[1]
+    array([1, 0, 2])
+    """
+    c = np.asarray(cost, dtype=float)
+    n, m = c.shape
+    if n > m or not np.all(np.isfinite(c)):
+        raise ValueError(f"the cost matrix must be finite with no more rows than columns, got {n} x {m}")
+    u = np.zeros(n + 1)
+    v = np.zeros(m + 1)
+    p = np.zeros(m + 1, dtype=int)  # p[j]: the row (1-based) holding column j; column 0 is the root
+    way = np.zeros(m + 1, dtype=int)
+    for i in range(1, n + 1):
+        p[0] = i
+        j0 = 0
+        minv = np.full(m + 1, np.inf)
+        used = np.zeros(m + 1, dtype=bool)
+        while True:  # grow the alternating tree until it reaches a free column
+            used[j0] = True
+            i0 = p[j0]
+            reduced = c[i0 - 1] - u[i0] - v[1:]
+            free = ~used[1:]
+            better = free & (reduced < minv[1:])
+            minv[1:][better] = reduced[better]
+            way[1:][better] = j0
+            candidates = np.where(free, minv[1:], np.inf)
+            j1 = int(np.argmin(candidates)) + 1
+            delta = candidates[j1 - 1]
+            u[p[used]] += delta
+            v[used] -= delta
+            minv[~used] -= delta
+            j0 = j1
+            if p[j0] == 0:
+                break
+        while j0:  # augment along the path back to the root
+            j1 = way[j0]
+            p[j0] = p[j1]
+            j0 = j1
+    cols = np.empty(n, dtype=int)
+    held = np.flatnonzero(p[1:])
+    cols[p[1:][held] - 1] = held
+    return np.arange(n), cols
