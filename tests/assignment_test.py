@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.optimize import linear_sum_assignment as scipy_assignment
 
-from railhunt.stability.assignment import linear_sum_assignment
+from railhunt.stability.assignment import linear_sum_assignment, resolve_collisions
 
 
 def test_least_cost_equals_scipy_on_random_and_tied_matrices():
@@ -40,3 +40,20 @@ def test_bad_cost_matrices_are_refused():
         linear_sum_assignment(np.ones((3, 2)))
     with pytest.raises(ValueError, match="finite"):
         linear_sum_assignment([[1.0, np.inf], [0.0, 1.0]])
+
+
+def test_collisions_are_resolved_alike_by_numpy_and_scipy():
+    """Pairs of nearly repeated eigenvalues: predictions collide on one of each pair."""
+    rng = np.random.default_rng(5)
+    for _ in range(300):
+        base = rng.normal(size=8) + 1j * rng.normal(size=8)
+        lam = np.concatenate([base, base + 1e-6 * rng.normal(size=8)])  # eight nearly repeated pairs
+        pred = lam + 1e-3 * (rng.normal(size=16) + 1j * rng.normal(size=16))
+        dist = np.abs(lam[None, :] - pred[:, None])
+        nearest = dist.argmin(axis=1)
+        ours = resolve_collisions(dist, nearest)
+        theirs = resolve_collisions(dist, nearest, scipy_assignment)
+        assert np.unique(ours).size == 16
+        assert dist[np.arange(16), ours].sum() == pytest.approx(dist[np.arange(16), theirs].sum(), rel=1e-12)
+        keep = np.bincount(nearest, minlength=16)[nearest] == 1
+        assert np.array_equal(ours[keep], nearest[keep])  # rows without a collision keep their nearest

@@ -152,9 +152,12 @@ def test_the_lockstep_march_equals_each_design_marched_alone(coach17):
     systems = design_systems(coach17, random_designs(coach17, 16, seed=5))
     for system, r in zip(systems, march_many(systems, 1.0, 150.0, tol=1e-6)):
         alone = march(system, 1.0, 150.0, tol=1e-6)
-        assert (r.status, r.speed, r.solves) == (alone.status, alone.speed, alone.solves)
+        # the same steps; the speed to round-off (the compiled and the NumPy assignment may order two
+        # exactly repeated eigenvalues differently)
+        assert (r.status, r.solves) == (alone.status, alone.solves)
+        assert r.speed == alone.speed or r.speed == pytest.approx(alone.speed, rel=1e-10)
     rows = critical_rows(systems, continuation=False, tol=1e-6)  # the lockstep path of independent designs
     for system, row in zip(systems, rows):
         one = railhunt.critical_speed(system)
         assert row[0] == one.status and row[4] == one.eigensolves
-        assert one.speed is None or row[1] == one.speed
+        assert one.speed is None or row[1] == pytest.approx(one.speed, rel=1e-10)

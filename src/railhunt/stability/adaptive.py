@@ -58,7 +58,7 @@ import math
 
 import numpy as np
 
-from railhunt.stability.assignment import linear_sum_assignment
+from railhunt.stability.assignment import resolve_collisions
 from railhunt.stability.eigvec import eigenvalue_slope, eigenvectors_of
 from railhunt.stability.modes import UNSTABLE_RATE, mode_from_eigenvector
 from railhunt.stability.result import CriticalSpeed, Crossing
@@ -104,15 +104,13 @@ def eig_slopes(terms, matrix, v: float):
 
 
 def match(pred: np.ndarray, lam: np.ndarray) -> np.ndarray:
-    """For each prediction a distinct computed eigenvalue, nearest overall (an assignment when needed)."""
+    """For each prediction a distinct computed eigenvalue: its nearest, or, where the nearest collide
+    (repeated eigenvalues of symmetric axles), an assignment of the colliding ones."""
     dist = np.abs(lam[None, :] - pred[:, None])
     j = np.argmin(dist, axis=1)
     if np.unique(j).size == j.size:
         return j
-    rows, cols = linear_sum_assignment(dist)
-    out = np.empty(pred.size, dtype=int)
-    out[rows] = cols
-    return out
+    return resolve_collisions(dist, j)
 
 
 def _hermite(ra, rb, sa, sb, h):

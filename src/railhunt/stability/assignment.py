@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["linear_sum_assignment"]
+__all__ = ["linear_sum_assignment", "resolve_collisions"]
 
 
 def linear_sum_assignment(cost) -> tuple[np.ndarray, np.ndarray]:
@@ -71,3 +71,33 @@ def linear_sum_assignment(cost) -> tuple[np.ndarray, np.ndarray]:
     held = np.flatnonzero(p[1:])
     cols[p[1:][held] - 1] = held
     return np.arange(n), cols
+
+
+def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=linear_sum_assignment) -> np.ndarray:
+    """Distinct columns for rows whose nearest columns collide; the other rows keep their nearest.
+
+    The colliding rows share out the columns no other row holds alone, by the least summed distance
+    (:func:`linear_sum_assignment` on that square sub-problem, a few rows: the repeated eigenvalues).
+
+    Parameters
+    ----------
+    dist : numpy.ndarray
+        Square distance matrix, rows (predictions) x columns (computed eigenvalues).
+    nearest : numpy.ndarray
+        ``dist.argmin(axis=1)``.
+    solver : callable, optional
+        The assignment of the sub-problem, ``solver(cost) -> (rows, cols)``: this module's, or SciPy's
+        ``linear_sum_assignment`` (the same optimum, compiled: the lockstep march of many designs).
+
+    Returns
+    -------
+    numpy.ndarray
+        A column for every row, all distinct.
+    """
+    counts = np.bincount(nearest, minlength=dist.shape[1])
+    alone = counts[nearest] == 1
+    rows = np.flatnonzero(~alone)
+    free = np.setdiff1d(np.arange(dist.shape[1]), nearest[alone])
+    out = nearest.copy()
+    out[rows] = free[solver(dist[np.ix_(rows, free)])[1]]
+    return out

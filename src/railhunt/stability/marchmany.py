@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from railhunt.stability import adaptive as ad
-from railhunt.stability.assignment import linear_sum_assignment
+from railhunt.stability.assignment import resolve_collisions
 from railhunt.stability.modes import UNSTABLE_RATE
 from railhunt.stability.speedpoly import state_terms
 
@@ -136,10 +136,11 @@ def _matched(pred: np.ndarray, lam: np.ndarray) -> np.ndarray:
     js = np.sort(j, axis=1)
     clash = np.flatnonzero((js[:, 1:] == js[:, :-1]).any(axis=1))
     if clash.size:
+        from scipy.optimize import linear_sum_assignment  # compiled; its import is paid once per study
+
         for k in clash:  # repeated eigenvalues (symmetric axles): assign
             if np.all(np.isfinite(lam[k])):
-                rows, cols = linear_sum_assignment(dist[k])
-                j[k, rows] = cols
+                j[k] = resolve_collisions(dist[k], j[k], linear_sum_assignment)
             else:
                 j[k] = np.arange(j.shape[1])
     return np.take_along_axis(lam, j, axis=1)
