@@ -51,7 +51,7 @@ def test_collisions_are_resolved_alike_by_numpy_and_scipy():
         pred = lam + 1e-3 * (rng.normal(size=16) + 1j * rng.normal(size=16))
         dist = np.abs(lam[None, :] - pred[:, None])
         nearest = dist.argmin(axis=1)
-        ours = resolve_collisions(dist, nearest)
+        ours = resolve_collisions(dist, nearest, linear_sum_assignment)
         theirs = resolve_collisions(dist, nearest, scipy_assignment)
         assert np.unique(ours).size == 16
         assert dist[np.arange(16), ours].sum() == pytest.approx(dist[np.arange(16), theirs].sum(), rel=1e-12)

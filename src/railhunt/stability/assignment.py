@@ -10,6 +10,8 @@ added at a time, each inner step vectorised over the columns.
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 
 __all__ = ["linear_sum_assignment", "resolve_collisions"]
@@ -73,11 +75,11 @@ def linear_sum_assignment(cost) -> tuple[np.ndarray, np.ndarray]:
     return np.arange(n), cols
 
 
-def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=linear_sum_assignment) -> np.ndarray:
+def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=None) -> np.ndarray:
     """Distinct columns for rows whose nearest columns collide; the other rows keep their nearest.
 
     The colliding rows share out the columns no other row holds alone, by the least summed distance
-    (:func:`linear_sum_assignment` on that square sub-problem, a few rows: the repeated eigenvalues).
+    on that square sub-problem (the eigenvalues repeated across the wheelsets: 8 to 20 rows).
 
     Parameters
     ----------
@@ -86,14 +88,20 @@ def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=linear_sum_
     nearest : numpy.ndarray
         ``dist.argmin(axis=1)``.
     solver : callable, optional
-        The assignment of the sub-problem, ``solver(cost) -> (rows, cols)``: this module's, or SciPy's
-        ``linear_sum_assignment`` (the same optimum, compiled: the lockstep march of many designs).
+        The assignment of the sub-problem, ``solver(cost) -> (rows, cols)``. Default: SciPy's compiled
+        ``linear_sum_assignment`` when ``scipy.optimize`` is already imported (about 10 us), else this
+        module's (about 0.4 ms, and no 0.3 s import of ``scipy.optimize`` for a critical speed from the
+        command line). Both give the least cost; exactly repeated eigenvalues may be paired differently,
+        which moves a critical speed by round-off only.
 
     Returns
     -------
     numpy.ndarray
         A column for every row, all distinct.
     """
+    if solver is None:
+        loaded = sys.modules.get("scipy.optimize")
+        solver = linear_sum_assignment if loaded is None else loaded.linear_sum_assignment
     counts = np.bincount(nearest, minlength=dist.shape[1])
     alone = counts[nearest] == 1
     rows = np.flatnonzero(~alone)
