@@ -85,15 +85,29 @@ def goals(n_designs: int = 10_000) -> list[tuple[str, str, str]]:
     def eigvals():
         return np.linalg.eigvals(A)
 
+    import railhunt.stability.assignment as assignment
+
     first = railhunt.critical_speed(system, tol=0.01)
-    r = _ratio(lambda: railhunt.critical_speed(system, tol=0.01), eigvals, repeat=15)
-    rows.append(
-        (
-            "first critical speed of coach17 to 0.01 m/s (adaptive)",
-            f"{r:.0f} units ({first.eigensolves} eigensolves)",
-            "<= 30 units",
+    for label, solver in (
+        ("NumPy assignment, as the CLI: no SciPy", assignment.linear_sum_assignment),
+        ("SciPy's compiled assignment, once loaded", None),
+    ):
+        if solver is None:
+            import scipy.optimize  # noqa: F401
+
+            solver = scipy.optimize.linear_sum_assignment
+        default, assignment.default_solver = assignment.default_solver, lambda s=solver: s
+        try:
+            r = _ratio(lambda: railhunt.critical_speed(system, tol=0.01), eigvals, repeat=15)
+        finally:
+            assignment.default_solver = default
+        rows.append(
+            (
+                f"first critical speed of coach17 to 0.01 m/s (adaptive; {label})",
+                f"{r:.0f} units ({first.eigensolves} eigensolves)",
+                "<= 30 units",
+            )
         )
-    )
     r = _ratio(lambda: railhunt.critical_speed(system, "sweep", step=2.0, tol=0.01), eigvals)
     rows.append(("  for comparison: 2 m/s sweep + Brent (can miss windows)", f"{r:.0f} units", "-"))
     found, _ = crossings(system, 1.0, 150.0)

@@ -14,7 +14,7 @@ import sys
 
 import numpy as np
 
-__all__ = ["linear_sum_assignment", "resolve_collisions"]
+__all__ = ["linear_sum_assignment", "resolve_collisions", "default_solver"]
 
 
 def linear_sum_assignment(cost) -> tuple[np.ndarray, np.ndarray]:
@@ -76,10 +76,12 @@ def linear_sum_assignment(cost) -> tuple[np.ndarray, np.ndarray]:
 
 
 def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=None) -> np.ndarray:
-    """Distinct columns for rows whose nearest columns collide; the other rows keep their nearest.
+    """Distinct columns for rows whose nearest columns collide, by the least summed distance.
 
-    The colliding rows share out the columns no other row holds alone, by the least summed distance
-    on that square sub-problem (the eigenvalues repeated across the wheelsets: 8 to 20 rows).
+    With SciPy's compiled solver (the default once ``scipy.optimize`` is loaded) the whole problem is
+    solved. Otherwise the rows without a collision keep their nearest column and the colliding rows
+    share out the columns no other row holds alone, by the least summed distance on that square
+    sub-problem (the eigenvalues repeated across the wheelsets: 8 to 20 rows).
 
     Parameters
     ----------
@@ -100,8 +102,9 @@ def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=None) -> np
         A column for every row, all distinct.
     """
     if solver is None:
-        loaded = sys.modules.get("scipy.optimize")
-        solver = linear_sum_assignment if loaded is None else loaded.linear_sum_assignment
+        solver = default_solver()
+        if solver is not linear_sum_assignment:  # compiled: the whole problem costs less than cutting it
+            return solver(dist)[1]
     counts = np.bincount(nearest, minlength=dist.shape[1])
     alone = counts[nearest] == 1
     rows = np.flatnonzero(~alone)
@@ -109,3 +112,16 @@ def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=None) -> np
     out = nearest.copy()
     out[rows] = free[solver(dist[np.ix_(rows, free)])[1]]
     return out
+
+
+def default_solver():
+    """The assignment :func:`resolve_collisions` uses when given none.
+
+    Returns
+    -------
+    callable
+        SciPy's compiled ``linear_sum_assignment`` when ``scipy.optimize`` is already imported, else
+        :func:`linear_sum_assignment` of this module.
+    """
+    loaded = sys.modules.get("scipy.optimize")
+    return linear_sum_assignment if loaded is None else loaded.linear_sum_assignment
