@@ -188,7 +188,8 @@ def test_the_real_computation_at_small_settings(coach, monkeypatch):
     m, p = coach
     small = {**hunting.CONTINUATION, "vmin": 20.0, "vmax": 25.0, "step": 2.5, "refine": 1, "window": 1.0}
     monkeypatch.setattr(hunting, "CONTINUATION", {**small, "max_windows": 3})
-    monkeypatch.setattr(hunting, "RAMPS", {c: {"vstart": 25.0, "vend": 22.0, "rate": 1.0} for c in hunting.CONTACTS})
+    ramps = {c: {"vstart": 25.0, "vend": 22.0, "rate": 1.0, "settle": 2.0} for c in hunting.CONTACTS}
+    monkeypatch.setattr(hunting, "RAMPS", ramps)
     monkeypatch.setattr(hunting, "ASSESSMENT", {**hunting.ASSESSMENT, "duration": 6.0})
     table = contact_table(**CONTACT, radius=float(p["r0"]))
     conical, s1002 = hunting.gather_hunting(m, p, table, "full")
