@@ -78,10 +78,10 @@ def linear_sum_assignment(cost) -> tuple[np.ndarray, np.ndarray]:
 def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=None) -> np.ndarray:
     """Distinct columns for rows whose nearest columns collide, by the least summed distance.
 
-    With SciPy's compiled solver (the default once ``scipy.optimize`` is loaded) the whole problem is
-    solved. Otherwise the rows without a collision keep their nearest column and the colliding rows
-    share out the columns no other row holds alone, by the least summed distance on that square
-    sub-problem (the eigenvalues repeated across the wheelsets: 8 to 20 rows).
+    A compiled solver (SciPy's; the default once ``scipy.optimize`` is loaded) takes the whole problem.
+    With this module's :func:`linear_sum_assignment` the rows without a collision keep their nearest
+    column and the colliding rows share out the columns no other row holds alone, by the least summed
+    distance on that square sub-problem (the eigenvalues repeated across the wheelsets: 8 to 20 rows).
 
     Parameters
     ----------
@@ -90,7 +90,7 @@ def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=None) -> np
     nearest : numpy.ndarray
         ``dist.argmin(axis=1)``.
     solver : callable, optional
-        The assignment of the sub-problem, ``solver(cost) -> (rows, cols)``. Default: SciPy's compiled
+        The assignment, ``solver(cost) -> (rows, cols)``. Default: SciPy's compiled
         ``linear_sum_assignment`` when ``scipy.optimize`` is already imported (about 10 us), else this
         module's (about 0.4 ms, and no 0.3 s import of ``scipy.optimize`` for a critical speed from the
         command line). Both give the least cost; exactly repeated eigenvalues may be paired differently,
@@ -103,8 +103,8 @@ def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=None) -> np
     """
     if solver is None:
         solver = default_solver()
-        if solver is not linear_sum_assignment:  # compiled: the whole problem costs less than cutting it
-            return solver(dist)[1]
+    if solver is not linear_sum_assignment:  # compiled: the whole problem costs less than cutting it
+        return solver(dist)[1]
     counts = np.bincount(nearest, minlength=dist.shape[1])
     alone = counts[nearest] == 1
     rows = np.flatnonzero(~alone)

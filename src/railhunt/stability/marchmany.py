@@ -136,11 +136,11 @@ def _matched(pred: np.ndarray, lam: np.ndarray) -> np.ndarray:
     js = np.sort(j, axis=1)
     clash = np.flatnonzero((js[:, 1:] == js[:, :-1]).any(axis=1))
     if clash.size:
-        import scipy.optimize  # noqa: F401  (the compiled assignment; its import is paid once per study)
+        from scipy.optimize import linear_sum_assignment  # compiled; its import is paid once per study
 
         for k in clash:  # repeated eigenvalues (symmetric axles): assign
             if np.all(np.isfinite(lam[k])):
-                j[k] = resolve_collisions(dist[k], j[k])
+                j[k] = resolve_collisions(dist[k], j[k], linear_sum_assignment)
             else:
                 j[k] = np.arange(j.shape[1])
     return np.take_along_axis(lam, j, axis=1)
