@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.optimize import linear_sum_assignment as scipy_assignment
 
-from railhunt.stability.assignment import linear_sum_assignment, resolve_collisions
+from railhunt.stability.assignment import SHARE, linear_sum_assignment, resolve_collisions, sorted_pairing
 
 
 def test_least_cost_equals_scipy_on_random_and_tied_matrices():
@@ -57,3 +57,79 @@ def test_collisions_are_resolved_alike_by_numpy_and_scipy():
         assert dist[np.arange(16), ours].sum() == pytest.approx(dist[np.arange(16), theirs].sum(), rel=1e-12)
         keep = np.bincount(nearest, minlength=16)[nearest] == 1
         assert np.array_equal(ours[keep], nearest[keep])  # rows without a collision keep their nearest
+
+
+def _problem(p, q):
+    return np.abs(q[None, :] - p[:, None])
+
+
+def test_sorted_pairing_of_real_values_is_the_least_cost():
+    """Points on a line: pairing in sorted order is optimal (the Monge property), checked against SciPy."""
+    rng = np.random.default_rng(6)
+    for trial in range(500):
+        n = int(rng.integers(1, 21))
+        q = rng.normal(size=n) * 10.0 ** rng.integers(-2, 4)
+        if trial % 3 == 0:  # clusters of nearly repeated values, as the wheelsets' creep modes
+            q = np.repeat(q[: max(1, n // 4)], 4)
+            n = q.size
+            q = q * (1 + 1e-7 * rng.normal(size=n))
+        p = q[rng.permutation(n)] + 0.3 * rng.normal(size=n) * np.abs(q).max()
+        d = _problem(p + 0j, q + 0j)
+        cols = sorted_pairing(d, p + 0j, q + 0j)
+        assert np.unique(cols).size == n
+        r, k = scipy_assignment(d)
+        assert d[np.arange(n), cols].sum() == pytest.approx(d[r, k].sum(), rel=1e-12, abs=1e-300)
+
+
+def test_sorted_pairing_of_complex_values_is_within_its_certificate_of_the_least():
+    """Conjugate pairs and clusters: whenever a pairing is returned, its sum exceeds the least by at most
+    SHARE * sum(tol); and the typical case (clusters of four nearly equal eigenvalues, far apart) is returned."""
+    rng = np.random.default_rng(7)
+    accepted = 0
+    for trial in range(400):
+        centres = rng.normal(size=3) * 50 + 1j * np.abs(rng.normal(size=3)) * 50
+        lam = np.concatenate([np.repeat(centres, 4), np.repeat(centres.conj(), 4)])
+        lam = lam * (1 + 1e-6 * (rng.normal(size=24) + 1j * rng.normal(size=24)))
+        perm = rng.permutation(24)
+        shift = rng.normal() * 10.0 ** rng.uniform(-4, 0)
+        pred = lam[perm] + shift + (1e-3 if trial % 2 else 1.0) * rng.normal(size=24)
+        pred[12:] = pred[:12].conj() if trial % 4 == 0 else pred[12:]
+        d = _problem(pred, lam)
+        tol = 0.5 * np.maximum(np.abs(pred.real), 1e-6)
+        cols = sorted_pairing(d, pred, lam, tol)
+        r, k = scipy_assignment(d)
+        if cols is None:
+            continue
+        accepted += 1
+        assert np.unique(cols).size == 24
+        assert d[np.arange(24), cols].sum() <= d[r, k].sum() + SHARE * tol.sum() + 1e-9
+    assert accepted >= 300
+
+
+def test_sorted_pairing_exchanges_and_declines_what_it_cannot_certify():
+    # sorted by real part the two are crossed; one exchange uncrosses them, and the reductions certify it
+    q = np.array([1.0 + 5.0j, 1.5 + 1.0j])
+    p = np.array([1.4 + 5.0j, 1.1 + 1.0j])
+    assert sorted_pairing(_problem(p, q), p, q, np.array([1e-3, 1e-3])).tolist() == [0, 1]
+    # three rows nearest to one column: the reductions leave reduced costs 0.04, 0.02, 0 on the pairing (a
+    # bound, not the excess), so a tolerance whose share is below them is refused, a wider one accepted
+    p = np.array([0.0, 0.01, 0.02]) + 1j
+    q = np.array([0.0, 1.0, 2.0]) + 1j
+    assert sorted_pairing(_problem(p, q), p, q, np.full(3, 1e-3)) is None
+    assert sorted_pairing(_problem(p, q), p, q, np.full(3, 1.0)).tolist() == [0, 1, 2]
+    assert sorted_pairing(_problem(p, q), p, q) is None  # complex values and no tolerance: never certified
+
+
+def test_collisions_with_points_and_tolerances_agree_with_scipy():
+    rng = np.random.default_rng(8)
+    for _ in range(300):
+        base = rng.normal(size=8) + 1j * rng.normal(size=8)
+        lam = np.concatenate([base, base + 1e-6 * rng.normal(size=8)])
+        pred = lam + 1e-3 * (rng.normal(size=16) + 1j * rng.normal(size=16))
+        dist = np.abs(lam[None, :] - pred[:, None])
+        nearest = dist.argmin(axis=1)
+        tol = 0.5 * np.abs(pred.real)
+        ours = resolve_collisions(dist, nearest, linear_sum_assignment, tol=tol, points=(pred, lam))
+        theirs = resolve_collisions(dist, nearest, scipy_assignment)
+        assert np.unique(ours).size == 16
+        assert dist[np.arange(16), ours].sum() <= dist[np.arange(16), theirs].sum() + SHARE * tol.sum() + 1e-12

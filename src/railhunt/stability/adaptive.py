@@ -103,14 +103,15 @@ def eig_slopes(terms, matrix, v: float):
     return lam, X, slope
 
 
-def match(pred: np.ndarray, lam: np.ndarray) -> np.ndarray:
+def match(pred: np.ndarray, lam: np.ndarray, tol: np.ndarray | None = None) -> np.ndarray:
     """For each prediction a distinct computed eigenvalue: its nearest, or, where the nearest collide
-    (repeated eigenvalues of symmetric axles), an assignment of the colliding ones."""
+    (repeated eigenvalues of symmetric axles), an assignment of the colliding ones, certified within a
+    share of ``tol`` (:func:`railhunt.stability.assignment.resolve_collisions`)."""
     dist = np.abs(lam[None, :] - pred[:, None])
-    j = np.argmin(dist, axis=1)
-    if np.unique(j).size == j.size:
+    j = dist.argmin(axis=1)
+    if np.bincount(j, minlength=lam.size).max() == 1:
         return j
-    return resolve_collisions(dist, j)
+    return resolve_collisions(dist, j, tol=tol, points=(pred, lam))
 
 
 def _hermite(ra, rb, sa, sb, h):
@@ -187,7 +188,7 @@ def march(system, vmin: float, vmax: float, tol: float = 1e-6, tangency: float =
         lam_b = np.linalg.eigvals(matrix(b))
         solves += 1
         pred = lam_a + h * s_a
-        lam_m = lam_b[match(pred, lam_b)] if np.all(np.isfinite(lam_b)) else lam_b
+        lam_m = lam_b[match(pred, lam_b, THETA * d)] if np.all(np.isfinite(lam_b)) else lam_b
         err = np.abs(lam_m - pred)
         d_step = np.maximum(d, lam_m.real)  # an eigenvalue that ends the step unstable: its larger distance
         if not np.all(np.isfinite(err)) or np.any(err > THETA * d_step):
@@ -219,39 +220,44 @@ def march(system, vmin: float, vmax: float, tol: float = 1e-6, tangency: float =
 def refine(terms, matrix, lo: float, hi: float, lam_lo, lam_hi, s_lo, s_hi, solves: int, tol: float) -> MarchResult:
     """The crossing inside the sign-checked bracket [lo, hi] by safeguarded secant steps on eigenvalues only.
 
-    f(v) is the largest real part among the eigenvalues that are unstable at ``hi`` or at any
-    iterate (each iterate matched to the chord between the bracket's ends), so that a neutral mode
-    (Re lambda = 0 at every speed) never decides the sign. The first iterate is the earliest root of
-    the tracked eigenvalues' cubic Hermite interpolants on the bracket, the next ones secant steps,
-    each replaced by bisection when it would leave the bracket or would not halve it. The mode and the
-    slope of the crossing come from the eigenvalues at the converged speed and inverse iteration.
+    f(v) is the largest real part among the tracked eigenvalues, those unstable at ``hi`` and any
+    found unstable at an iterate; a neutral mode (Re lambda = 0 at every speed) never decides the
+    sign. At each iterate a tracked eigenvalue is the computed one nearest its chord between the
+    bracket's ends (no assignment: few are tracked). The first iterate is the earliest root of the
+    tracked eigenvalues' cubic Hermite interpolants on the bracket, the next ones secant steps, each
+    replaced by bisection when it would leave the bracket or would not halve it. The mode and slope
+    of the crossing come from inverse iteration at the last iterate; when the last secant step is
+    below tol / 2 it is taken without a further eigensolve (the speed is then the secant's, and the
+    eigenvalue is moved to it along its slope; the eigenvector is the one within tol / 2 of it).
     """
-    pick = lam_hi.real > UNSTABLE_RATE
+    track = np.flatnonzero(lam_hi.real > UNSTABLE_RATE)
     h = hi - lo
-    roots = {
-        int(i): _hermite_root(lam_lo[i].real, lam_hi[i].real, s_lo[i].real, s_hi[i].real, h)
-        for i in np.flatnonzero(pick)
-    }
+    roots = {int(i): _hermite_root(lam_lo[i].real, lam_hi[i].real, s_lo[i].real, s_hi[i].real, h) for i in track}
     i = min(roots, key=roots.get)
     x = roots[i]
     c2, c3 = _hermite(lam_lo[i].real, lam_hi[i].real, s_lo[i].real, s_hi[i].real, h)
     fp = s_lo[i].real + 2 * c2 * x + 3 * c3 * x**2  # the slope of that cubic at its root
     v = lo + x
-    lam_v, v_old, f_old = lam_hi, None, 0.0
+    t_lo, t_hi = lam_lo[track], lam_hi[track]  # the tracked eigenvalues at the bracket's ends
+    v_old, f_old, v_next = None, 0.0, None
     for _ in range(60):
         if not lo < v < hi:
             v = 0.5 * (lo + hi)
         width = hi - lo
         lam_v = np.linalg.eigvals(matrix(v))
         solves += 1
-        w = (v - lo) / (hi - lo)
-        lam_v = lam_v[match(lam_lo + w * (lam_hi - lam_lo), lam_v)]
-        pick |= lam_v.real > UNSTABLE_RATE
-        f = lam_v.real[pick].max()
+        chord = t_lo + (v - lo) / (hi - lo) * (t_hi - t_lo)
+        now = lam_v[np.abs(lam_v[None, :] - chord[:, None]).argmin(axis=1)]
+        new = lam_v.real > UNSTABLE_RATE
+        new[np.isin(lam_v, now)] = False
+        if new.any():  # eigenvalues unstable here that no tracked one leads to: tracked from now on
+            now = np.concatenate([now, lam_v[new]])
+            t_lo, t_hi = np.concatenate([t_lo, lam_v[new]]), np.concatenate([t_hi, lam_v[new]])
+        f = now.real.max()
         if f > 0:
-            hi, lam_hi = v, lam_v
+            hi, t_hi = v, now
         else:
-            lo, lam_lo = v, lam_v
+            lo, t_lo = v, now
         if hi - lo <= tol:
             break
         if v_old is not None and v != v_old:
@@ -261,18 +267,20 @@ def refine(terms, matrix, lo: float, hi: float, lam_lo, lam_hi, s_lo, s_hi, solv
         if not lo < v_new < hi or (hi - lo > 0.5 * width and abs(v_new - v) > 0.25 * (hi - lo)):
             v_new = 0.5 * (lo + hi)
         if abs(v_new - v) <= 0.5 * tol:  # secant steps converge superlinearly: v_new is well inside tol
-            v = v_new
+            v_next = v_new
             break
         v = v_new
-    i = int(np.argmax(np.where(pick, lam_v.real, -np.inf)))
+    crit = now[int(np.argmax(now.real))]
     A = matrix(v)
-    lam = np.linalg.eigvals(A)
-    solves += 1
-    k = int(np.argmin(np.abs(lam - lam_v[i])))
-    if lam[k].imag < 0:  # of a complex pair, the one with Im >= 0
-        k = int(np.argmin(np.abs(lam - np.conj(lam[k]))))
-    x, y = eigenvectors_of(A, lam[k])
-    return MarchResult("critical", float(v), lam[k], x, eigenvalue_slope(x, y, state_derivative(terms, v)).real, solves)
+    k = int(np.argmin(np.abs(lam_v - crit)))
+    if lam_v[k].imag < 0:  # of a complex pair, the one with Im >= 0
+        k = int(np.argmin(np.abs(lam_v - np.conj(lam_v[k]))))
+    x, y = eigenvectors_of(A, lam_v[k])
+    rate = eigenvalue_slope(x, y, state_derivative(terms, v))
+    lam = lam_v[k]
+    if v_next is not None:
+        lam, v = lam + (v_next - v) * rate, v_next
+    return MarchResult("critical", float(v), lam, x, rate.real, solves)
 
 
 def to_critical(system, r: MarchResult, vmin: float, vmax: float, tol: float) -> CriticalSpeed:

@@ -1,7 +1,12 @@
 """The linear assignment problem in NumPy: the cheapest one-to-one matching of rows to columns.
 
 The adaptive march matches predicted eigenvalues to computed ones; with the repeated eigenvalues of
-symmetric axles the nearest-neighbour matches collide and an assignment decides. SciPy's
+symmetric axles the nearest-neighbour matches collide and an assignment decides. Mostly a cheap
+one does (:func:`sorted_pairing`): the colliding predictions and the eigenvalues left to them are
+sorted alike (side of the real axis, then real part) and paired in that order, which is the least
+summed distance outright when they are all real (points on a line), and otherwise is improved by
+exchanges and kept when a certificate from the row and column reductions bounds its excess over
+the least sum by a fifth of the march's tolerances. Otherwise SciPy's
 ``linear_sum_assignment`` would do, but importing ``scipy.optimize`` costs about 0.3 s, more than a
 whole critical-speed search; this is the shortest-augmenting-path Hungarian method with potentials
 (Kuhn 1955, Munkres 1957; the O(n^2 m) form of Jonker & Volgenant, Computing 38, 1987), one row
@@ -14,7 +19,10 @@ import sys
 
 import numpy as np
 
-__all__ = ["linear_sum_assignment", "resolve_collisions", "default_solver"]
+__all__ = ["linear_sum_assignment", "resolve_collisions", "sorted_pairing", "default_solver", "SHARE"]
+
+#: The share of each row's tolerance by which a pairing from :func:`sorted_pairing` may exceed the least sum.
+SHARE = 0.2
 
 
 def linear_sum_assignment(cost) -> tuple[np.ndarray, np.ndarray]:
@@ -75,13 +83,14 @@ def linear_sum_assignment(cost) -> tuple[np.ndarray, np.ndarray]:
     return np.arange(n), cols
 
 
-def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=None) -> np.ndarray:
+def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=None, *, tol=None, points=None) -> np.ndarray:
     """Distinct columns for rows whose nearest columns collide, by the least summed distance.
 
-    A compiled solver (SciPy's; the default once ``scipy.optimize`` is loaded) takes the whole problem.
-    With this module's :func:`linear_sum_assignment` the rows without a collision keep their nearest
-    column and the colliding rows share out the columns no other row holds alone, by the least summed
-    distance on that square sub-problem (the eigenvalues repeated across the wheelsets: 8 to 20 rows).
+    The rows without a collision keep their nearest column; the colliding rows share out the
+    columns no other row holds alone (the eigenvalues repeated across the wheelsets: 8 to 20 rows).
+    Given the ``points``, that square sub-problem goes first to :func:`sorted_pairing`, whatever the
+    solver (about 25 us). When it declines, the solver decides: a compiled one (SciPy's) takes the
+    whole problem, this module's :func:`linear_sum_assignment` the sub-problem.
 
     Parameters
     ----------
@@ -95,23 +104,98 @@ def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=None) -> np
         module's (about 0.4 ms, and no 0.3 s import of ``scipy.optimize`` for a critical speed from the
         command line). Both give the least cost; exactly repeated eigenvalues may be paired differently,
         which moves a critical speed by round-off only.
+    tol : numpy.ndarray, optional
+        Per row, the tolerance of the prediction (the march's theta d_i), for :func:`sorted_pairing`.
+    points : tuple of numpy.ndarray, optional
+        ``(pred, lam)``, the complex values of rows and columns, ``dist[i, j] = |lam[j] - pred[i]|``.
 
     Returns
     -------
     numpy.ndarray
         A column for every row, all distinct.
     """
+    m = dist.shape[1]
+    alone = np.bincount(nearest, minlength=m)[nearest] == 1
+    rows = np.flatnonzero(~alone)
+    taken = np.zeros(m, dtype=bool)
+    taken[nearest[alone]] = True
+    free = np.flatnonzero(~taken)
+    out = nearest.copy()
+    if points is not None:
+        sub_tol = None if tol is None else np.asarray(tol)[rows]
+        got = sorted_pairing(dist[rows[:, None], free], points[0][rows], points[1][free], sub_tol)
+        if got is not None:
+            out[rows] = free[got]
+            return out
     if solver is None:
         solver = default_solver()
     if solver is not linear_sum_assignment:  # compiled: the whole problem costs less than cutting it
         return solver(dist)[1]
-    counts = np.bincount(nearest, minlength=dist.shape[1])
-    alone = counts[nearest] == 1
-    rows = np.flatnonzero(~alone)
-    free = np.setdiff1d(np.arange(dist.shape[1]), nearest[alone])
-    out = nearest.copy()
     out[rows] = free[solver(dist[np.ix_(rows, free)])[1]]
     return out
+
+
+def sorted_pairing(dist: np.ndarray, p: np.ndarray, q: np.ndarray, tol: np.ndarray | None = None):
+    """A pairing of a square problem by sorting, certified near-least; None when it cannot be certified.
+
+    Rows (values ``p``) and columns (values ``q``) are sorted alike, by the side of the real axis
+    (below, on, above: a real matrix's eigenvalues are real or come in conjugate pairs) and then by
+    real part, and paired in that order. For real values this is the least summed distance: on a
+    line, a crossed pair (x1 < x2 paired with y1 > y2) never costs less than the uncrossed one,
+    the distance being convex in x - y (the Monge property; Burkard, Dell'Amico & Martello,
+    *Assignment Problems*, SIAM 2009, section 5.4). Otherwise the pairing is certified by the row
+    and column reductions (Kuhn 1955): with u_i = min_j dist[i, j] and
+    w_j = min_i (dist[i, j] - u_i), every pairing costs at least sum u + sum w, so a pairing whose
+    reduced costs r_i = dist[i, c_i] - u_i - w_{c_i} are each at most ``SHARE * tol[i]`` exceeds
+    the least summed distance by at most ``SHARE * sum(tol)``. While the certificate fails, the
+    exchange of two rows' columns that lowers the sum most is made (at most ``len(p)`` times).
+
+    Parameters
+    ----------
+    dist : numpy.ndarray
+        Square distance matrix, ``dist[i, j] = |q[j] - p[i]|``.
+    p, q : numpy.ndarray
+        Complex values of the rows and of the columns.
+    tol : numpy.ndarray, optional
+        Per row, the tolerance the certificate takes ``SHARE`` of (without it only real values pass).
+
+    Returns
+    -------
+    numpy.ndarray or None
+        ``cols[i]``, the column of row i.
+
+    Examples
+    --------
+    >>> p = np.array([3.0, 1.0, 2.0]) + 0j
+    >>> q = np.array([1.1, 2.1, 2.9]) + 0j
+    >>> sorted_pairing(np.abs(q[None, :] - p[:, None]), p, q).tolist()
+    [2, 0, 1]
+    """
+    side_p = np.sign(p.imag * (abs(p.imag) > 1e-12 * abs(p)))
+    side_q = np.sign(q.imag * (abs(q.imag) > 1e-12 * abs(q)))
+    cols = np.empty(p.size, dtype=int)
+    cols[np.lexsort((p.real, side_p))] = np.lexsort((q.real, side_q))
+    if not (side_p.any() or side_q.any()):
+        return cols
+    if tol is None:
+        return None
+    k = p.size
+    idx = np.arange(k)
+    reduced = dist - dist.min(axis=1)[:, None]
+    reduced -= reduced.min(axis=0)
+    limit = SHARE * tol
+    for _ in range(k):
+        if (reduced[idx, cols] <= limit).all():
+            return cols
+        D = dist[:, cols]
+        now = D[idx, idx]
+        gain = now[:, None] + now - D - D.T  # gain[i, l]: what exchanging the columns of rows i and l saves
+        best = gain.argmax()
+        if gain.flat[best] <= 1e-12 * now.sum():
+            return None
+        i, m = divmod(int(best), k)
+        cols[i], cols[m] = cols[m], cols[i]
+    return cols if (reduced[idx, cols] <= limit).all() else None
 
 
 def default_solver():

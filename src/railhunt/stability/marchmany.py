@@ -79,7 +79,7 @@ def march_many(systems, vmin: float, vmax: float, tol: float = 1e-6, tangency: f
         lam_b = np.linalg.eigvals(A0[idx] + A1[idx] * (1.0 / b)[:, None, None])
         solves[idx] += 1
         pred = la + ha[:, None] * sa
-        lam_m = _matched(pred, lam_b)
+        lam_m = _matched(pred, lam_b, ad.THETA * d[idx])
         err = np.abs(lam_m - pred)
         d_step = np.maximum(d[idx], lam_m.real)
         finite = np.isfinite(err).all(axis=1)
@@ -129,8 +129,8 @@ def march_many(systems, vmin: float, vmax: float, tol: float = 1e-6, tangency: f
     return out
 
 
-def _matched(pred: np.ndarray, lam: np.ndarray) -> np.ndarray:
-    """Each row's computed eigenvalues reordered to its predictions (as the march's matching)."""
+def _matched(pred: np.ndarray, lam: np.ndarray, tol: np.ndarray) -> np.ndarray:
+    """Each row's computed eigenvalues reordered to its predictions (as the march's matching, ``tol`` its theta d)."""
     dist = np.abs(lam[:, None, :] - pred[:, :, None])
     j = dist.argmin(axis=2)
     js = np.sort(j, axis=1)
@@ -140,7 +140,7 @@ def _matched(pred: np.ndarray, lam: np.ndarray) -> np.ndarray:
 
         for k in clash:  # repeated eigenvalues (symmetric axles): assign
             if np.all(np.isfinite(lam[k])):
-                j[k] = resolve_collisions(dist[k], j[k], linear_sum_assignment)
+                j[k] = resolve_collisions(dist[k], j[k], linear_sum_assignment, tol=tol[k], points=(pred[k], lam[k]))
             else:
                 j[k] = np.arange(j.shape[1])
     return np.take_along_axis(lam, j, axis=1)
