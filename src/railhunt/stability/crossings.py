@@ -61,6 +61,7 @@ from railhunt.errors import RailhuntError
 from railhunt.model.system import check_speed
 from railhunt.stability.bialternate import bialternate_sum, pairs_touching
 from railhunt.stability.eigvec import eigenvalue_slope, eigenvectors_of
+from railhunt.stability.lyapunov import lu_inverse_block, pair_inverse, reduced_term
 from railhunt.stability.modes import mode_from_eigenvector
 from railhunt.stability.result import Crossing
 from railhunt.stability.speedpoly import state_derivative, state_matrix, state_terms
@@ -104,13 +105,11 @@ def _companion(coefs: list[np.ndarray]) -> np.ndarray:
 def _factor_at(terms, vmin: float, vmax: float, matrix, last=None):
     """LU of matrix(A(v0)) at a v0 in the range where it is well conditioned; None when it is singular everywhere.
 
-    With ``last``, those columns are moved to the end before factoring (:func:`_inverse_block`).
+    With ``last``, those columns are moved to the end before factoring (for :func:`lu_inverse_block`).
     """
     from scipy.linalg import lapack, lu_factor
 
-    v_mid = math.sqrt(vmin * vmax)
-    for frac in (0.0, 0.137, -0.211, 0.293, -0.07):
-        v0 = v_mid * math.exp(frac * math.log(vmax / vmin)) if vmax > vmin else v_mid
+    for v0 in _speeds(vmin, vmax):
         B0 = matrix(state_matrix(terms, v0))
         Bp = B0 if last is None else B0[:, np.concatenate([np.setdiff1d(np.arange(B0.shape[1]), last), last])]
         with warnings.catch_warnings():  # a singular B0 is detected by its condition number below
@@ -122,37 +121,21 @@ def _factor_at(terms, vmin: float, vmax: float, matrix, last=None):
     return None
 
 
-def _inverse_block(lu, R: np.ndarray, C: np.ndarray) -> np.ndarray:
-    """(B0^-1)[C, R] from the LU (partial pivoting) of B0 with the columns C moved last.
-
-    With P B0[:, order] = L U, the last |C| unknowns of B0[:, order] x = e_r are U_CC^-1 times the last
-    |C| entries of L^-1 P e_r, which vanishes above the first row P sends an e_r to: only the trailing
-    part of the forward substitution and a |C| x |C| back substitution are done.
-    """
-    from scipy.linalg import solve_triangular
-
-    lu, piv = lu
-    N, m = lu.shape[0], C.size
-    perm = np.arange(N)  # the row interchanges as one permutation: (P b)[i] = b[perm[i]]
-    for i, p in enumerate(piv):
-        perm[i], perm[p] = perm[p], perm[i]
-    where = np.empty(N, dtype=int)
-    where[perm] = np.arange(N)  # row of P b that holds b[r]
-    start = int(min(where[R].min(), N - m))
-    rhs = np.zeros((N - start, R.size))
-    rhs[where[R] - start, np.arange(R.size)] = 1.0
-    y = solve_triangular(lu[start:, start:], rhs, lower=True, unit_diagonal=True, check_finite=False)
-    return solve_triangular(lu[N - m :, N - m :], y[N - m - start :], lower=False, check_finite=False)
+def _speeds(vmin: float, vmax: float):
+    """The shifts v0 tried, the range's geometric middle first."""
+    v_mid = math.sqrt(vmin * vmax)
+    for frac in (0.0, 0.137, -0.211, 0.293, -0.07):
+        yield v_mid * math.exp(frac * math.log(vmax / vmin)) if vmax > vmin else v_mid
 
 
-def _candidates_reduced(terms, vmin: float, vmax: float) -> tuple[np.ndarray, int]:
-    """Speeds u = 1/v with det(2A(v) (.) I) = 0 from the reduced companion; and the orders solved."""
-    n = next(iter(terms.values())).shape[0]
+def _reduced_terms(terms, vmin: float, vmax: float, rows, cols) -> tuple[float, dict[int, np.ndarray], str]:
+    """v0 and (B0^-1 B_k)[C, C] for every k != 0: by A(v0)'s eigen-decomposition, else by an LU of B0."""
     dep = {k: a for k, a in terms.items() if k}
-    if not dep:
-        return np.array([]), 0
-    rows = np.any([np.any(a != 0, axis=1) for a in dep.values()], axis=0)
-    cols = np.any([np.any(a != 0, axis=0) for a in dep.values()], axis=0)
+    for v0 in _speeds(vmin, vmax):
+        inv = pair_inverse(state_matrix(terms, v0))
+        if inv is not None:
+            return v0, {k: reduced_term(inv, a, cols) for k, a in dep.items()}, "eigen"
+    n = rows.size
     R, C = pairs_touching(rows, n), pairs_touching(cols, n)
     found = _factor_at(terms, vmin, vmax, bialternate_sum, last=C)
     if found is None:
@@ -160,24 +143,35 @@ def _candidates_reduced(terms, vmin: float, vmax: float) -> tuple[np.ndarray, in
             "the crossing pencil det(2A(v) (.) I) vanishes at every speed (two eigenvalues of A(v) sum to zero at "
             "all speeds, e.g. a rigid-body mode with a double zero eigenvalue): no isolated crossings to find"
         )
-    v0, B0, lu = found
+    v0, _, lu = found
+    W = lu_inverse_block(lu, R, C)  # (B0^-1)[C, R]
+    return v0, {k: W @ bialternate_sum(a)[np.ix_(R, C)] for k, a in dep.items()}, "lu"
+
+
+def _candidates_reduced(terms, vmin: float, vmax: float) -> tuple[np.ndarray, str]:
+    """Speeds u = 1/v with det(2A(v) (.) I) = 0 from the reduced companion; and the path that gave W."""
+    n = next(iter(terms.values())).shape[0]
+    dep = {k: a for k, a in terms.items() if k}
+    if not dep:
+        return np.array([]), "none"
+    rows = np.any([np.any(a != 0, axis=1) for a in dep.values()], axis=0)
+    cols = np.any([np.any(a != 0, axis=0) for a in dep.values()], axis=0)
+    v0, G, path = _reduced_terms(terms, vmin, vmax, rows, cols)
     u0 = 1.0 / v0
-    W = _inverse_block(lu, R, C)  # (B0^-1)[C, R]
     b = max(0, max(terms))
     D = b - min(0, min(terms))
-    m = C.size
+    m = pairs_touching(cols, n).size
     L = [np.zeros((m, m)) for _ in range(D + 1)]
     for j, c in enumerate(_shift_poly(0, b, u0)[: D + 1]):
         L[j] += c * np.eye(m)
-    for k, a in dep.items():
-        G = W @ bialternate_sum(a)[np.ix_(R, C)]
+    for k, Gk in G.items():
         for j, c in enumerate(_shift_poly(k, b, u0)[: D + 1]):
             if c:
-                L[j] += c * G
+                L[j] += c * Gk
     lead = L[0][0, 0]  # u0**b
     mu = np.linalg.eigvals(_companion([Lj / lead for Lj in L[1:]]))
     big = np.abs(mu) > 1e-14 * max(1.0, np.abs(mu).max())
-    return u0 + 1.0 / mu[big], D * m
+    return u0 + 1.0 / mu[big], path
 
 
 def _candidates_divergence(terms, vmin: float, vmax: float) -> np.ndarray:
