@@ -142,3 +142,35 @@ def test_the_sweep_never_builds_the_crossing_pencil(coach17, monkeypatch):
     monkeypatch.setattr(cr, "bialternate_sum", refuse)
     r = railhunt.critical_speed(coach17.system(), "sweep")
     assert r.status == "critical" and not r.notes
+
+
+def test_a_defective_state_matrix_takes_the_lu_path_and_finds_the_same_crossing(monkeypatch):
+    import railhunt.stability.crossings as cr
+
+    # an oscillator q'' + c(v) q' + 100 q = 0, c(v) = 30 / v - 1 (unstable above 30 m/s), beside a Jordan block
+    # z' = [[-2, 1], [0, -2]] z at every speed: A(v) is defective (no eigenvector basis), 2A(v) (.) I regular
+    A = {k: np.zeros((4, 4)) for k in (-1, 0)}
+    A[0][0, 1], A[0][1, 0], A[0][1, 1], A[-1][1, 1] = 1.0, -100.0, 1.0, -30.0
+    A[0][2:, 2:] = [[-2.0, 1.0], [0.0, -2.0]]
+    system = hand_system(A, 1)
+    calls = []
+    real = cr.lu_inverse_block
+    monkeypatch.setattr(cr, "lu_inverse_block", lambda *a: calls.append(1) or real(*a))
+    found, _ = crossings(system, 1.0, 100.0)
+    assert calls  # the eigen path refused every shift
+    assert [(round(c.speed, 9), c.direction) for c in found] == [(30.0, "unstable")]
+    assert found[0].frequency_hz == pytest.approx(10.0 / (2 * np.pi), rel=1e-12)
+    qz, _ = crossings_qz(system, 1.0, 100.0)
+    assert qz[0].speed == pytest.approx(found[0].speed, rel=1e-12)
+
+
+@pytest.mark.parametrize("name", railhunt.available_models())
+def test_every_shipped_model_takes_the_eigen_path(name, monkeypatch):
+    import railhunt.stability.crossings as cr
+
+    def refuse(*args):
+        raise AssertionError("the LU path ran")
+
+    monkeypatch.setattr(cr, "lu_inverse_block", refuse)
+    found, _ = crossings(railhunt.load_model(name).system(), 1.0, 150.0)
+    assert found
