@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.linalg import lu_factor
 
 import railhunt
 from railhunt.stability.bialternate import bialternate_sum, pairs_touching
@@ -73,9 +72,10 @@ def test_the_lu_path_gives_the_same_block():
     B = bialternate_sum(A)
     rows, cols = mask(6, [0, 3]), mask(6, [3, 4])
     R, C = pairs_touching(rows, 6), pairs_touching(cols, 6)
-    order = np.concatenate([np.setdiff1d(np.arange(B.shape[0]), C), C])
-    got = lu_inverse_block(lu_factor(B[:, order]), R, C)
+    got = lu_inverse_block(B, R, C)
     assert np.allclose(got, np.linalg.inv(B)[np.ix_(C, R)], rtol=0, atol=1e-12 * np.abs(got).max())
+    one = np.array([0])
+    assert lu_inverse_block(bialternate_sum(np.diag([1.0, -1.0, 3.0])), one, one) is None  # 1 + (-1) = 0
 
 
 def test_pairs_summing_to_zero_and_defective_matrices_are_refused():
@@ -100,8 +100,7 @@ def test_the_eigen_path_agrees_with_the_lu_path_on_every_shipped_model(name):
     inv = pair_inverse(A0)
     assert inv is not None
     B0 = bialternate_sum(A0)
-    order = np.concatenate([np.setdiff1d(np.arange(B0.shape[0]), C), C])
-    W = lu_inverse_block(lu_factor(B0[:, order]), R, C)
+    W = lu_inverse_block(B0, R, C)
     assert np.abs(inverse_block(inv, rows, cols) - W).max() <= 1e-9 * np.abs(W).max()
     for a in dep.values():
         G = W @ bialternate_sum(a)[np.ix_(R, C)]

@@ -19,8 +19,8 @@ The exact reduction (no QZ)
 The speed-dependent terms A_k, k != 0, are non-zero only in a few rows and columns (the creep
 terms act on the wheelset velocities: 8 of 34 states of coach17). B_k then vanishes outside the
 rows R and columns C of the pairs that touch those states (236 of 561 for coach17). Shift to a
-speed v0 inside the range, where B0 = B(v0) is regular, and factor B0 once. With
-F(v) = sum_{k != 0} v**k B_k[R, C] and W = (B0^-1)[C, R],
+speed v0 inside the range where B0 = B(v0) is regular. With F(v) = sum_{k != 0} v**k B_k[R, C]
+and W = (B0^-1)[C, R],
 
     det B(v) = det B0 * det(I + W (F(v) - F(v0)))
 
@@ -28,9 +28,23 @@ F(v) = sum_{k != 0} v**k B_k[R, C] and W = (B0^-1)[C, R],
 polynomial L(t) = sum_j t**j L_j in t = u - u0 with L_0 = u0**b I; with mu = 1/t it is monic,
 mu**D I + sum_j mu**(D-j) L_j / u0**b, whose block companion matrix (order D |C|) has the
 finite crossings as its non-zero eigenvalues mu: u = u0 + 1/mu. Nothing is approximated: the
-N - |C| infinite eigenvalues of the full pencil are never formed, and B0 is never singular
-since v0 is chosen where its condition number is moderate. For the paper's class (D = 1) this
-is u = u0 - 1/mu with mu an eigenvalue of W B_{-1}[R, C].
+N - |C| infinite eigenvalues of the full pencil are never formed. For the paper's class (D = 1)
+this is u = u0 - 1/mu with mu an eigenvalue of W B_{-1}[R, C].
+
+How W B_k[R, C] = (B0^-1 B_k)[C, C] is obtained: B0 is the matrix of X -> A0 X + X A0^T on
+antisymmetric X (A0 = A(v0); :mod:`railhunt.stability.lyapunov`), so with one eigen-decomposition
+A0 = V diag(lambda) V^-1 of order n each column is X = V [(V^-1 E V^-T)_ab / (lambda_a + lambda_b)] V^T
+for a rank-two E, and only the rows of X at the speed-dependent states are formed. Neither B0
+(order N) nor B_k is built: for coach17 this costs about 10 eigvals of A(v) where factoring B0
+(an LU of order 561 and two triangular solves with 236 right-hand sides) cost about 80. The
+shifts v0 are tried in turn (the range's geometric middle first) until cond(V)^2 max|lambda| /
+min|lambda_a + lambda_b|, a bound on the condition number of B0, is below 1e11; W then agrees with
+the LU path's to about 1e-11 relative on the shipped models (5e-10 at worst on 100 random coach17
+designs, where the LU path's own error is the larger). Only when no shift passes (A(v0) defective, or
+two of its eigenvalues summing to nearly zero at every shift tried) does the search fall back on the LU
+of B0 at the first shift where B0 is well conditioned (reciprocal condition number above 1e-11), with W
+from its triangular factors (:func:`railhunt.stability.lyapunov.lu_inverse_block`); when that fails too,
+the QZ of the full pencil decides.
 
 Each candidate speed is then checked and polished on A(v) itself: the eigenvalue nearest the
 axis must be i w (not a real pair sigma, -sigma), one or two Newton steps on Re(lambda)(v) = 0
@@ -38,6 +52,8 @@ with d lambda/dv = y^H A'(v) x / y^H x (x, y right and left eigenvectors of that
 by inverse iteration: :mod:`railhunt.stability.eigvec`) give the speed to rounding, and the sign
 of that slope is the direction. :func:`crossings_qz` solves the full
 linearized pencil by QZ instead (order D N; 0.3 s for coach17) and is kept as the test oracle.
+All 10 crossings of coach17 in [1, 150] m/s cost about 150 eigvals of A(v): 80 for the eigenvalues of
+the 236 x 236 reduced matrix, 10 for W, the rest for polishing and the divergence search.
 
 There is no sweep, so no crossing can fall between sweep points: a mode unstable in a window
 of any width gives two eigenvalues. A pencil that is singular for every v (two eigenvalues
@@ -53,7 +69,6 @@ quadratic eigenvalue problem", SIAM Review 43 (2001), section 3.4 (companion lin
 from __future__ import annotations
 
 import math
-import warnings
 
 import numpy as np
 
@@ -102,25 +117,6 @@ def _companion(coefs: list[np.ndarray]) -> np.ndarray:
     return out
 
 
-def _factor_at(terms, vmin: float, vmax: float, matrix, last=None):
-    """LU of matrix(A(v0)) at a v0 in the range where it is well conditioned; None when it is singular everywhere.
-
-    With ``last``, those columns are moved to the end before factoring (for :func:`lu_inverse_block`).
-    """
-    from scipy.linalg import lapack, lu_factor
-
-    for v0 in _speeds(vmin, vmax):
-        B0 = matrix(state_matrix(terms, v0))
-        Bp = B0 if last is None else B0[:, np.concatenate([np.setdiff1d(np.arange(B0.shape[1]), last), last])]
-        with warnings.catch_warnings():  # a singular B0 is detected by its condition number below
-            warnings.simplefilter("ignore")
-            lu, piv = lu_factor(Bp, check_finite=False)
-        rcond, _ = lapack.dgecon(lu, np.abs(B0).sum(axis=0).max(), norm="1")
-        if rcond > 1e-11:
-            return v0, B0, (lu, piv)
-    return None
-
-
 def _speeds(vmin: float, vmax: float):
     """The shifts v0 tried, the range's geometric middle first."""
     v_mid = math.sqrt(vmin * vmax)
@@ -137,15 +133,14 @@ def _reduced_terms(terms, vmin: float, vmax: float, rows, cols) -> tuple[float, 
             return v0, {k: reduced_term(inv, a, cols) for k, a in dep.items()}, "eigen"
     n = rows.size
     R, C = pairs_touching(rows, n), pairs_touching(cols, n)
-    found = _factor_at(terms, vmin, vmax, bialternate_sum, last=C)
-    if found is None:
-        raise SingularPencilError(
-            "the crossing pencil det(2A(v) (.) I) vanishes at every speed (two eigenvalues of A(v) sum to zero at "
-            "all speeds, e.g. a rigid-body mode with a double zero eigenvalue): no isolated crossings to find"
-        )
-    v0, _, lu = found
-    W = lu_inverse_block(lu, R, C)  # (B0^-1)[C, R]
-    return v0, {k: W @ bialternate_sum(a)[np.ix_(R, C)] for k, a in dep.items()}, "lu"
+    for v0 in _speeds(vmin, vmax):
+        W = lu_inverse_block(bialternate_sum(state_matrix(terms, v0)), R, C)  # (B0^-1)[C, R]
+        if W is not None:
+            return v0, {k: W @ bialternate_sum(a)[np.ix_(R, C)] for k, a in dep.items()}, "lu"
+    raise SingularPencilError(
+        "the crossing pencil det(2A(v) (.) I) vanishes at every speed (two eigenvalues of A(v) sum to zero at "
+        "all speeds, e.g. a rigid-body mode with a double zero eigenvalue): no isolated crossings to find"
+    )
 
 
 def _candidates_reduced(terms, vmin: float, vmax: float) -> tuple[np.ndarray, str]:
@@ -176,13 +171,18 @@ def _candidates_reduced(terms, vmin: float, vmax: float) -> tuple[np.ndarray, st
 
 def _candidates_divergence(terms, vmin: float, vmax: float) -> np.ndarray:
     """Speeds u = 1/v with det A(v) = 0 (a real eigenvalue through zero), by the same shift, unreduced."""
-    found = _factor_at(terms, vmin, vmax, lambda a: a)
-    if found is None:  # badly scaled or singular at every speed (a zero eigenvalue that never crosses)
+    for v0 in _speeds(vmin, vmax):
+        A0 = state_matrix(terms, v0)
+        try:
+            if np.linalg.norm(A0, 1) * np.linalg.norm(np.linalg.inv(A0), 1) < 1e11:
+                break
+        except np.linalg.LinAlgError:
+            pass
+    else:  # badly scaled or singular at every speed (a zero eigenvalue that never crosses)
         try:
             return _qz_candidates(terms, lambda a: a)
         except SingularPencilError:
             return np.array([])
-    v0, A0, _ = found
     u0 = 1.0 / v0
     b = max(0, max(terms))
     D = b - min(0, min(terms))

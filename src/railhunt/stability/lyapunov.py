@@ -245,39 +245,50 @@ def reduced_term(inv: PairInverse, Ak: np.ndarray, cols: np.ndarray) -> np.ndarr
     return sign[:, None] * (first[a1] - second[b1] - first[a2] + second[b2])
 
 
-def lu_inverse_block(lu: tuple[np.ndarray, np.ndarray], R: np.ndarray, C: np.ndarray) -> np.ndarray:
-    """(B^-1)[C, R] from the LU (partial pivoting) of B with the columns C moved last: the fallback path.
+def lu_inverse_block(B: np.ndarray, R: np.ndarray, C: np.ndarray, min_rcond: float = 1e-11) -> np.ndarray | None:
+    """(B^-1)[C, R] from an LU of B with the columns C moved last (the fallback path), or None when B is singular.
 
-    With P B[:, order] = L U, the last |C| unknowns of B[:, order] x = e_r are U_CC^-1 times the last
-    |C| entries of L^-1 P e_r, which vanishes above the first row P sends an e_r to: only the trailing
-    part of the forward substitution and a |C| x |C| back substitution are done.
+    With P B[:, order] = L U (partial pivoting), the last |C| unknowns of B[:, order] x = e_r are
+    U_CC^-1 times the last |C| entries of L^-1 P e_r, which vanishes above the first row P sends an
+    e_r to: only the trailing part of the forward substitution and a |C| x |C| back substitution
+    are done.
 
     Parameters
     ----------
-    lu : tuple of numpy.ndarray
-        ``scipy.linalg.lu_factor`` of B[:, order], order = the columns outside C, then C.
+    B : numpy.ndarray
+        Square matrix, N x N.
     R, C : numpy.ndarray of int
-        Column and row indices of the block (C sorted).
+        Column and row indices of the block.
+    min_rcond : float
+        Smallest accepted reciprocal condition number of B (LAPACK's 1-norm estimate).
 
     Returns
     -------
-    numpy.ndarray
-        |C| x |R|.
+    numpy.ndarray or None
+        |C| x |R|; None when B's reciprocal condition number is below ``min_rcond``.
 
     Examples
     --------
     >>> import numpy as np
-    >>> from scipy.linalg import lu_factor
     >>> B = np.array([[4.0, 1.0, 0.0], [1.0, 3.0, 1.0], [0.0, 2.0, 5.0]])
     >>> R, C = np.array([0, 2]), np.array([1, 2])
-    >>> got = lu_inverse_block(lu_factor(B[:, [0, 1, 2]]), R, C)
-    >>> bool(np.allclose(got, np.linalg.inv(B)[np.ix_(C, R)]))
+    >>> bool(np.allclose(lu_inverse_block(B, R, C), np.linalg.inv(B)[np.ix_(C, R)]))
+    True
+    >>> lu_inverse_block(np.ones((3, 3)), R, C) is None
     True
     """
-    from scipy.linalg import solve_triangular
+    import warnings
 
-    lu, piv = lu
-    N, m = lu.shape[0], C.size
+    from scipy.linalg import lapack, lu_factor, solve_triangular
+
+    N, m = B.shape[0], C.size
+    order = np.concatenate([np.setdiff1d(np.arange(N), C), C])
+    with warnings.catch_warnings():  # a singular B is detected by its condition number below
+        warnings.simplefilter("ignore")
+        lu, piv = lu_factor(B[:, order], check_finite=False)
+    rcond, _ = lapack.dgecon(lu, np.abs(B).sum(axis=0).max(), norm="1")
+    if not rcond > min_rcond:
+        return None
     perm = np.arange(N)  # the row interchanges as one permutation: (P b)[i] = b[perm[i]]
     for i, p in enumerate(piv):
         perm[i], perm[p] = perm[p], perm[i]
