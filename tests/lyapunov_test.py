@@ -105,3 +105,15 @@ def test_the_eigen_path_agrees_with_the_lu_path_on_every_shipped_model(name):
     for a in dep.values():
         G = W @ bialternate_sum(a)[np.ix_(R, C)]
         assert np.abs(reduced_term(inv, a, cols) - G).max() <= 1e-9 * np.abs(G).max()
+
+
+def test_a_nearly_zero_eigenvalue_does_not_spoil_the_solution():
+    # a rigid-body-like eigenvalue 1e-13 beside O(1) ones: 2A (.) I is regular (no pair sums to zero), and the
+    # diagonal terms 1 / (2 lambda_a) = 5e12 of the eigen-basis equation must not enter (they cancel exactly)
+    rng = np.random.default_rng(7)
+    T = rng.normal(size=(5, 5))
+    A = T @ np.diag([1e-13, -1.0, -2.0, -0.5, -3.0]) @ np.linalg.inv(T)
+    every = np.ones(5, dtype=bool)
+    B = by_hand(A)
+    want = np.linalg.inv(B)
+    assert np.abs(inverse_block(pair_inverse(A), every, every) - want).max() <= 1e-10 * np.abs(want).max()

@@ -111,7 +111,7 @@ def pair_inverse(A: np.ndarray, max_cond: float = 1e11) -> PairInverse | None:
     if not bound <= max_cond:
         return None
     with np.errstate(divide="ignore", invalid="ignore"):
-        G = np.where(S != 0, 1.0 / S, 0.0)
+        G = np.where(off, 1.0 / S, 0.0)  # an antisymmetric right-hand side has no diagonal: 0, not 1/(2 lambda_a)
     pair = lam.imag > 0
     half = np.flatnonzero(lam.imag >= 0)
     if 2 * pair.sum() + (lam.imag == 0).sum() != n:  # not in exact conjugate pairs: sum over every b
