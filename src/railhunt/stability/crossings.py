@@ -101,20 +101,21 @@ def _check_range(vmin, vmax) -> tuple[float, float]:
 
 def _shift_poly(k: int, b: int, u0: float) -> np.ndarray:
     """Coefficients in t = u - u0 (ascending) of u**(b-k) - u0**(-k) u**b, or of u**b for k = 0."""
-    P = np.polynomial.Polynomial
-    t = P([u0, 1.0])
-    c = t ** (b - k) - (u0 ** (-k)) * t**b if k else t**b
-    return np.pad(c.coef, (0, max(0, 4 - c.coef.size)))
+
+    def power(e: int) -> np.ndarray:  # (t + u0)**e by the binomial theorem
+        return np.array([math.comb(e, j) * u0 ** (e - j) for j in range(e + 1)] + [0.0] * (3 - e))
+
+    return power(b - k) - (u0 ** (-k)) * power(b) if k else power(b)
 
 
-def _companion(coefs: list[np.ndarray]) -> np.ndarray:
-    """Block companion of mu**D I + sum_{j=1..D} mu**(D-j) coefs[j-1]: its eigenvalues are the mu."""
-    D, m = len(coefs), coefs[0].shape[0]
+def _companion(blocks: list[np.ndarray]) -> np.ndarray:
+    """Block companion with first block row ``blocks`` = K_j: eigenvalues mu of mu**D I - sum_j mu**(D-j) K_j."""
+    D, m = len(blocks), blocks[0].shape[0]
     if D == 1:
-        return -coefs[0]
+        return blocks[0]
     out = np.zeros((D * m, D * m))
-    for j, c in enumerate(coefs):
-        out[:m, j * m : (j + 1) * m] = -c
+    for j, c in enumerate(blocks):
+        out[:m, j * m : (j + 1) * m] = c
     out[m:, :-m] = np.eye((D - 1) * m)
     return out
 
@@ -158,15 +159,18 @@ def _candidates_reduced(terms, vmin: float, vmax: float) -> tuple[np.ndarray, st
     b = max(0, max(terms))
     D = b - min(0, min(terms))
     m = pairs_touching(cols, n).size
-    L = [np.zeros((m, m)) for _ in range(D + 1)]
-    for j, c in enumerate(_shift_poly(0, b, u0)[: D + 1]):
-        L[j] += c * np.eye(m)
-    for k, Gk in G.items():
-        for j, c in enumerate(_shift_poly(k, b, u0)[: D + 1]):
-            if c:
-                L[j] += c * Gk
-    lead = L[0][0, 0]  # u0**b
-    mu = np.linalg.eigvals(_companion([Lj / lead for Lj in L[1:]]))
+    # L_j = c_0j I + sum_k c_kj G_k; L_0 = u0**b I; the companion's first block row is -L_j / u0**b, j >= 1
+    shift = {k: _shift_poly(k, b, u0) / -(u0**b) for k in (0, *G)}
+    blocks = []
+    for j in range(1, D + 1):
+        K = None
+        for k, Gk in G.items():
+            if shift[k][j]:
+                K = shift[k][j] * Gk if K is None else K + shift[k][j] * Gk
+        K = np.zeros((m, m)) if K is None else K
+        K.flat[:: m + 1] += shift[0][j]
+        blocks.append(K)
+    mu = np.linalg.eigvals(_companion(blocks))
     big = np.abs(mu) > 1e-14 * max(1.0, np.abs(mu).max())
     return u0 + 1.0 / mu[big], path
 
@@ -198,7 +202,7 @@ def _candidates_divergence(terms, vmin: float, vmax: float) -> np.ndarray:
                 L[j] = L[j] + c * a
     solved = np.linalg.solve(L[0], np.hstack(L[1:]))
     n = A0.shape[0]
-    mu = np.linalg.eigvals(_companion([solved[:, j * n : (j + 1) * n] for j in range(D)]))
+    mu = np.linalg.eigvals(_companion([-solved[:, j * n : (j + 1) * n] for j in range(D)]))
     big = np.abs(mu) > 1e-14 * max(1.0, np.abs(mu).max())
     return u0 + 1.0 / mu[big]
 
