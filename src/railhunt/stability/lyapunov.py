@@ -10,20 +10,21 @@ equation A X + X A^T = E. With A = V diag(lambda) V^-1 and U = V^-1,
 
     X = V [(U E U^T)_ab / (lambda_a + lambda_b)] V^T,
 
-and for E = x ^ y the middle matrix is (U x)(U y)^T - (U y)(U x)^T: every right-hand side of
-rank two in the e_p ^ e_q basis costs O(n^3), not the O(N^3) = O(n^6) of factoring the order
-N = n(n-1)/2 matrix. Only the rows of X at a few states S are wanted (the pairs that touch the
-speed-dependent states), so the cost is O(|S| n^3) per batch of right-hand sides, done as two
-matrix products on stacks. The eigenvalues come in conjugate pairs and X is real, so the sum over
-the second eigen-index runs over one eigenvalue of each pair (twice the real part).
+and for E = x ^ y the middle matrix is (U x)(U y)^T - (U y)(U x)^T. Only the rows of X at a few
+states S are wanted (the pairs that touch the speed-dependent states), so the batch of the about
+|S| n right-hand sides e_p ^ e_q with p in S costs O(|S|^2 n^3), as two matrix products, against
+the O(N^3) = O(n^6) of factoring the matrix of order N = n(n-1)/2 (for coach17, |S| = 8 and
+n = 34: 6 million real multiply-adds, against 59 million for the LU alone). The eigenvalues
+come in conjugate pairs and X is real, so the sum over the second eigen-index runs over one
+eigenvalue of each pair (twice the real part), and only real parts of the products are formed.
 
 Accuracy
 --------
 The rounding error of X relative to its size is about eps cond(V)^2 max|lambda| / min|lambda_a +
 lambda_b| (a < b), eps times a bound on the condition number of 2A (.) I; :func:`pair_inverse`
 returns None when that bound exceeds ``max_cond``, and the caller then factors the bialternate
-sum itself (an LU of order N). A defective A (cond(V) = inf)
-or a pair summing to zero (a singular bialternate sum) is always refused.
+sum itself (:func:`lu_inverse_block`, an LU of order N). A defective A (cond(V) infinite or of
+order 1/sqrt(eps)) or a pair summing to zero (a singular bialternate sum) is always refused.
 
 Reference: the Bartels-Stewart idea for A X + X B = C with diagonalizable A (Golub & Van Loan,
 *Matrix Computations*, 4th ed., section 7.6.3); Govaerts (SIAM 2000), section 2.4, for the
