@@ -134,13 +134,17 @@ def _rows(inv: PairInverse, left: np.ndarray, out: np.ndarray) -> tuple[np.ndarr
     n, m, k = V.shape[0], out.size, left.shape[1]
     Vs, Gh, Vh = V[out], inv.G[:, h], V[:, h].T[:, None, :]
 
-    def product(T, Q):  # Re(T @ Q), flat, and a zero
-        return np.append((np.hstack([T.real, -T.imag]) @ np.vstack([Q.real, Q.imag])).ravel(), 0.0)
+    def product(T, Q):  # Re(T @ Q), flat, and a zero, written in place (no copy of the product)
+        out = np.empty(T.shape[0] * Q.shape[1] + 1)
+        out[-1] = 0.0
+        rows = np.concatenate([T.real, -T.imag], axis=1)
+        np.matmul(rows, np.concatenate([Q.real, Q.imag]), out=out[:-1].reshape(T.shape[0], Q.shape[1]))
+        return out
 
     T1 = ((Vs[:, :, None] * left[None]).transpose(0, 2, 1) @ Gh).reshape(m * k, -1)  # [s, i, b]
-    first = product(T1, (w[:, None, None] * U[h][:, :, None] * Vh).reshape(h.size, n * n))  # [b, q, j]
+    first = product(T1, ((w[:, None] * U[h])[:, :, None] * Vh).reshape(h.size, n * n))  # [b, q, j]
     T2 = ((Vs[:, :, None] * U[None]).transpose(0, 2, 1) @ Gh).reshape(m * n, -1)  # [s, q, b]
-    second = product(T2, (w[:, None, None] * left[h][:, :, None] * Vh).reshape(h.size, k * n))  # [b, i, j]
+    second = product(T2, ((w[:, None] * left[h])[:, :, None] * Vh).reshape(h.size, k * n))  # [b, i, j]
     return first, second
 
 
