@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -174,3 +177,14 @@ def test_every_shipped_model_takes_the_eigen_path(name, monkeypatch):
     monkeypatch.setattr(cr, "lu_inverse_block", refuse)
     found, _ = crossings(railhunt.load_model(name).system(), 1.0, 150.0)
     assert found
+
+
+def test_the_exact_search_on_coach17_needs_no_scipy():
+    # the eigen path is NumPy only; SciPy (100+ ms to import) is left to the LU and QZ fallbacks
+    code = (
+        "import sys, railhunt\nfrom railhunt.stability.crossings import crossings\n"
+        "found, _ = crossings(railhunt.load_model('coach17').system(), 1.0, 150.0)\n"
+        "print('FOUND', len(found), 'SCIPY', 'scipy' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True).stdout
+    assert "FOUND 10 SCIPY False" in out, out[-300:]
