@@ -206,10 +206,14 @@ def inverse_block(inv: PairInverse, rows: np.ndarray, cols: np.ndarray) -> np.nd
 
 @functools.lru_cache(maxsize=8)
 def _term_index(n: int, cs: tuple[int, ...]):
+    """Where :func:`reduced_term` reads Phi(p, q) (the columns with p in cols) and Phi(q, p) (q in cols)."""
     cs = np.array(cs, dtype=int)
     p, q, s, j, sign, pos = _pairs(cs, n)
-    S, J, P, Q = s[:, None], j[:, None], p[None, :], q[None, :]
-    return _index(S, pos[P], Q, J, cs.size, cs.size, n) + _index(S, pos[Q], P, J, cs.size, cs.size, n) + (sign,)
+    S, J = s[:, None], j[:, None]
+    head, tail = np.flatnonzero(pos[p] >= 0), np.flatnonzero(pos[q] >= 0)
+    a1, b1 = _index(S, pos[p[head]][None, :], q[head][None, :], J, cs.size, cs.size, n)
+    a2, b2 = _index(S, pos[q[tail]][None, :], p[tail][None, :], J, cs.size, cs.size, n)
+    return a1, b1, head, a2, b2, tail, sign
 
 
 def reduced_term(inv: PairInverse, Ak: np.ndarray, cols: np.ndarray) -> np.ndarray:
@@ -246,8 +250,18 @@ def reduced_term(inv: PairInverse, Ak: np.ndarray, cols: np.ndarray) -> np.ndarr
     cs = np.flatnonzero(cols)
     # A_k E_c + E_c A_k^T = (A_k e_p) ^ e_q + e_p ^ (A_k e_q) = Phi(p, q) - Phi(q, p), Phi(p, .) from A_k e_p
     first, second = _rows(inv, inv.U @ np.asarray(Ak, dtype=float)[:, cs], cs)
-    a1, b1, a2, b2, sign = _term_index(n, tuple(int(c) for c in cs))
-    return sign[:, None] * (first[a1] - second[b1] - first[a2] + second[b2])
+    a1, b1, head, a2, b2, tail, sign = _term_index(n, tuple(int(c) for c in cs))
+    G = first[a1]
+    G -= second[b1]
+    if head.size < sign.size:  # some pairs touch cols only by q
+        G, part = np.zeros((sign.size, sign.size)), G
+        G[:, head] = part
+    if tail.size:
+        part = first[a2]
+        part -= second[b2]
+        G[:, tail] -= part
+    G *= sign[:, None]
+    return G
 
 
 def lu_inverse_block(B: np.ndarray, R: np.ndarray, C: np.ndarray, min_rcond: float = 1e-11) -> np.ndarray | None:
