@@ -35,7 +35,7 @@ How W B_k[R, C] = (B0^-1 B_k)[C, C] is obtained: B0 is the matrix of X -> A0 X +
 antisymmetric X (A0 = A(v0); :mod:`railhunt.stability.lyapunov`), so with one eigen-decomposition
 A0 = V diag(lambda) V^-1 of order n each column is X = V [(V^-1 E V^-T)_ab / (lambda_a + lambda_b)] V^T
 for a rank-two E, and only the rows of X at the speed-dependent states are formed. Neither B0
-(order N) nor B_k is built: for coach17 this costs about 10 eigvals of A(v) where factoring B0
+(order N) nor B_k is built: for coach17 this costs about 15 eigvals of A(v) where factoring B0
 (an LU of order 561 and two triangular solves with 236 right-hand sides) cost about 80. The
 shifts v0 are tried in turn (the range's geometric middle first) until cond(V)^2 max|lambda| /
 min|lambda_a + lambda_b|, a bound on the condition number of B0, is below 1e11 (the middle passes
@@ -54,8 +54,10 @@ with d lambda/dv = y^H A'(v) x / y^H x (x, y right and left eigenvectors of that
 by inverse iteration: :mod:`railhunt.stability.eigvec`) give the speed to rounding, and the sign
 of that slope is the direction. :func:`crossings_qz` solves the full
 linearized pencil by QZ instead (order D N; 0.3 s for coach17) and is kept as the test oracle.
-All 10 crossings of coach17 in [1, 150] m/s cost about 150 eigvals of A(v): 80 for the eigenvalues of
-the 236 x 236 reduced matrix, 10 for W, the rest for polishing and the divergence search.
+All 10 crossings of coach17 in [1, 150] m/s cost about 125 eigvals of its A(v) (measured as a ratio
+in one run, one BLAS thread; 250 with the LU path): 75-80 for the eigenvalues of the 236 x 236
+reduced matrix, about 15 for W B_{-1}, 25-30 for the polishing (per crossing one eigvals, an
+inverse iteration and the mode's name), 2 for the divergence search.
 
 There is no sweep, so no crossing can fall between sweep points: a mode unstable in a window
 of any width gives two eigenvalues. A pencil that is singular for every v (two eigenvalues
