@@ -165,13 +165,9 @@ def _candidates_reduced(terms, vmin: float, vmax: float) -> tuple[np.ndarray, st
     shift = {k: _shift_poly(k, b, u0) / -(u0**b) for k in (0, *G)}
     blocks = []
     for j in range(1, D + 1):
-        K = None
-        for k, Gk in G.items():
-            if shift[k][j]:
-                K = shift[k][j] * Gk if K is None else K + shift[k][j] * Gk
-        K = np.zeros((m, m)) if K is None else K
-        K.flat[:: m + 1] += shift[0][j]
-        blocks.append(K)
+        parts = [shift[k][j] * Gk for k, Gk in G.items() if shift[k][j]] or [np.zeros((m, m))]
+        blocks.append(parts[0] + sum(parts[1:]) if len(parts) > 1 else parts[0])
+        blocks[-1].flat[:: m + 1] += shift[0][j]
     mu = np.linalg.eigvals(_companion(blocks))
     big = np.abs(mu) > 1e-14 * max(1.0, np.abs(mu).max())
     return u0 + 1.0 / mu[big], path
@@ -340,7 +336,6 @@ def crossings_qz(system, vmin: float = 1.0, vmax: float = 150.0) -> tuple[list[C
     eigensolves : int
         One generalized eigensolve plus the eigen-decompositions of A(v) of the polishing.
     """
-
     vmin, vmax = _check_range(vmin, vmax)
     terms = state_terms(system)
     b = max(0, max(terms))
