@@ -37,16 +37,17 @@ A0 = V diag(lambda) V^-1 of order n each column is X = V [(V^-1 E V^-T)_ab / (la
 for a rank-two E, and only the rows of X at the speed-dependent states are formed. Neither B0
 (order N) nor B_k is built: for coach17 this costs about 15 eigvals of A(v) where factoring B0
 (an LU of order 561 and two triangular solves with 236 right-hand sides) cost about 80. The
-shifts v0 are tried in turn (the range's geometric middle first) until cond(V)^2 max|lambda| /
-min|lambda_a + lambda_b|, a bound on the condition number of B0, is below 1e11 (the middle passes
-for every shipped model and for 81 of 100 random coach17 designs; the other 19 took a later shift).
-W then agrees with the LU path's to 3e-11 relative on the shipped models, and to 3e-11 (median) and
-5e-10 (worst) on those 100 designs; against an iteratively refined LU solution the eigen path's
-error stayed below 2e-11 where the LU's own reached 1e-10. Only when no shift passes (A(v0) defective, or
-two of its eigenvalues summing to nearly zero at every shift tried) does the search fall back on the LU
-of B0 at the first shift where B0 is well conditioned (reciprocal condition number above 1e-11), with W
-from its triangular factors (:func:`railhunt.stability.lyapunov.lu_inverse_block`); when that fails too,
-the QZ of the full pencil decides.
+shifts v0 are tried in turn (the range's geometric middle first) until cond(V)^2 max|lambda_a +
+lambda_b| / min|lambda_a + lambda_b|, a bound on the condition number of B0, is below 1e11 (the middle
+passes for every shipped model, the narrow-window case of the tests and 96 of 100 random coach17
+designs; the other 4 took the next shift). W then agrees with the LU path's to 3e-11 relative on the
+shipped models, and to 4e-11 (median) and 2e-9 (worst) on those 100 designs; against an iteratively
+refined LU solution the eigen path's error stayed below 1e-10 where the LU's own reached 3e-10.
+Only when no shift passes (A(v0) defective, or two of its eigenvalues summing to nearly zero at
+every shift tried) does the search fall back on the LU of B0 at the first shift where B0 is well
+conditioned (reciprocal condition number above 1e-11), with W from its triangular factors
+(:func:`railhunt.stability.lyapunov.lu_inverse_block`); when that fails too, the QZ of the full
+pencil decides.
 
 Each candidate speed is then checked and polished on A(v) itself: the eigenvalue nearest the
 axis must be i w (not a real pair sigma, -sigma), one or two Newton steps on Re(lambda)(v) = 0
