@@ -117,3 +117,17 @@ def test_a_nearly_zero_eigenvalue_does_not_spoil_the_solution():
     B = by_hand(A)
     want = np.linalg.inv(B)
     assert np.abs(inverse_block(pair_inverse(A), every, every) - want).max() <= 1e-10 * np.abs(want).max()
+
+
+@pytest.mark.parametrize("kind", ["complex", "real", "oscillators"])
+def test_the_gate_bounds_the_condition_number_of_the_bialternate_sum(kind):
+    # 2A (.) I = C2(V) diag(lambda_a + lambda_b) C2(V)^-1 and cond(C2(V)) <= cond(V)^2: the bound is never below
+    rng = np.random.default_rng(11)
+    for _ in range(5):
+        A = matrix(kind, 6, rng)
+        inv = pair_inverse(A, max_cond=np.inf)
+        bound = inv.error / np.finfo(float).eps
+        assert np.linalg.cond(bialternate_sum(A)) <= bound * (1 + 1e-8)
+        lam = np.linalg.eigvals(A)
+        sums = np.abs(lam[:, None] + lam[None, :])[~np.eye(6, dtype=bool)]
+        assert bound >= sums.max() / sums.min()  # at least the spread of the pair sums (cond(V) >= 1)
