@@ -19,8 +19,8 @@ The exact reduction (no QZ)
 The speed-dependent terms A_k, k != 0, are non-zero only in a few rows and columns (the creep
 terms act on the wheelset velocities: 8 of 34 states of coach17). B_k then vanishes outside the
 rows R and columns C of the pairs that touch those states (236 of 561 for coach17). Shift to a
-speed v0 inside the range, where B0 = B(v0) is regular, and factor B0 once. With
-F(v) = sum_{k != 0} v**k B_k[R, C] and W = (B0^-1)[C, R],
+speed v0 inside the range where B0 = B(v0) is regular. With F(v) = sum_{k != 0} v**k B_k[R, C]
+and W = (B0^-1)[C, R],
 
     det B(v) = det B0 * det(I + W (F(v) - F(v0)))
 
@@ -28,9 +28,26 @@ F(v) = sum_{k != 0} v**k B_k[R, C] and W = (B0^-1)[C, R],
 polynomial L(t) = sum_j t**j L_j in t = u - u0 with L_0 = u0**b I; with mu = 1/t it is monic,
 mu**D I + sum_j mu**(D-j) L_j / u0**b, whose block companion matrix (order D |C|) has the
 finite crossings as its non-zero eigenvalues mu: u = u0 + 1/mu. Nothing is approximated: the
-N - |C| infinite eigenvalues of the full pencil are never formed, and B0 is never singular
-since v0 is chosen where its condition number is moderate. For the paper's class (D = 1) this
-is u = u0 - 1/mu with mu an eigenvalue of W B_{-1}[R, C].
+N - |C| infinite eigenvalues of the full pencil are never formed. For the paper's class (D = 1)
+this is u = u0 - 1/mu with mu an eigenvalue of W B_{-1}[R, C].
+
+How W B_k[R, C] = (B0^-1 B_k)[C, C] is obtained: B0 is the matrix of X -> A0 X + X A0^T on
+antisymmetric X (A0 = A(v0); :mod:`railhunt.stability.lyapunov`), so with one eigen-decomposition
+A0 = V diag(lambda) V^-1 of order n each column is X = V [(V^-1 E V^-T)_ab / (lambda_a + lambda_b)] V^T
+for a rank-two E, and only the rows of X at the speed-dependent states are formed. Neither B0
+(order N) nor B_k is built: for coach17 this costs about 15 eigvals of A(v) where factoring B0
+(an LU of order 561 and two triangular solves with 236 right-hand sides) cost about 80. The
+shifts v0 are tried in turn (the range's geometric middle first) until cond(V)^2 max|lambda_a +
+lambda_b| / min|lambda_a + lambda_b|, a bound on the condition number of B0, is below 1e11 (the middle
+passes for every shipped model, the narrow-window case of the tests and 96 of 100 random coach17
+designs; the other 4 took the next shift). W then agrees with the LU path's to 3e-11 relative on the
+shipped models, and to 4e-11 (median) and 2e-9 (worst) on those 100 designs; against an iteratively
+refined LU solution the eigen path's error stayed below 1e-10 where the LU's own reached 3e-10.
+Only when no shift passes (A(v0) defective, or two of its eigenvalues summing to nearly zero at
+every shift tried) does the search fall back on the LU of B0 at the first shift where B0 is well
+conditioned (reciprocal condition number above 1e-11), with W from its triangular factors
+(:func:`railhunt.stability.lyapunov.lu_inverse_block`); when that fails too, the QZ of the full
+pencil decides.
 
 Each candidate speed is then checked and polished on A(v) itself: the eigenvalue nearest the
 axis must be i w (not a real pair sigma, -sigma), one or two Newton steps on Re(lambda)(v) = 0
@@ -38,6 +55,10 @@ with d lambda/dv = y^H A'(v) x / y^H x (x, y right and left eigenvectors of that
 by inverse iteration: :mod:`railhunt.stability.eigvec`) give the speed to rounding, and the sign
 of that slope is the direction. :func:`crossings_qz` solves the full
 linearized pencil by QZ instead (order D N; 0.3 s for coach17) and is kept as the test oracle.
+All 10 crossings of coach17 in [1, 150] m/s cost about 125 eigvals of its A(v) (measured as a ratio
+in one run, one BLAS thread; 250 with the LU path): 75-80 for the eigenvalues of the 236 x 236
+reduced matrix, about 15 for W B_{-1}, 25-30 for the polishing (per crossing one eigvals, an
+inverse iteration and the mode's name), 2 for the divergence search.
 
 There is no sweep, so no crossing can fall between sweep points: a mode unstable in a window
 of any width gives two eigenvalues. A pencil that is singular for every v (two eigenvalues
@@ -53,7 +74,6 @@ quadratic eigenvalue problem", SIAM Review 43 (2001), section 3.4 (companion lin
 from __future__ import annotations
 
 import math
-import warnings
 
 import numpy as np
 
@@ -61,6 +81,7 @@ from railhunt.errors import RailhuntError
 from railhunt.model.system import check_speed
 from railhunt.stability.bialternate import bialternate_sum, pairs_touching
 from railhunt.stability.eigvec import eigenvalue_slope, eigenvectors_of
+from railhunt.stability.lyapunov import lu_inverse_block, pair_inverse, reduced_term
 from railhunt.stability.modes import mode_from_eigenvector
 from railhunt.stability.result import Crossing
 from railhunt.stability.speedpoly import state_derivative, state_matrix, state_terms
@@ -83,112 +104,90 @@ def _check_range(vmin, vmax) -> tuple[float, float]:
 
 def _shift_poly(k: int, b: int, u0: float) -> np.ndarray:
     """Coefficients in t = u - u0 (ascending) of u**(b-k) - u0**(-k) u**b, or of u**b for k = 0."""
-    P = np.polynomial.Polynomial
-    t = P([u0, 1.0])
-    c = t ** (b - k) - (u0 ** (-k)) * t**b if k else t**b
-    return np.pad(c.coef, (0, max(0, 4 - c.coef.size)))
+
+    def power(e: int) -> np.ndarray:  # (t + u0)**e by the binomial theorem
+        return np.array([math.comb(e, j) * u0 ** (e - j) for j in range(e + 1)] + [0.0] * (3 - e))
+
+    return power(b - k) - (u0 ** (-k)) * power(b) if k else power(b)
 
 
-def _companion(coefs: list[np.ndarray]) -> np.ndarray:
-    """Block companion of mu**D I + sum_{j=1..D} mu**(D-j) coefs[j-1]: its eigenvalues are the mu."""
-    D, m = len(coefs), coefs[0].shape[0]
+def _companion(blocks: list[np.ndarray]) -> np.ndarray:
+    """Block companion with first block row ``blocks`` = K_j: eigenvalues mu of mu**D I - sum_j mu**(D-j) K_j."""
+    D, m = len(blocks), blocks[0].shape[0]
     if D == 1:
-        return -coefs[0]
+        return blocks[0]
     out = np.zeros((D * m, D * m))
-    for j, c in enumerate(coefs):
-        out[:m, j * m : (j + 1) * m] = -c
+    for j, c in enumerate(blocks):
+        out[:m, j * m : (j + 1) * m] = c
     out[m:, :-m] = np.eye((D - 1) * m)
     return out
 
 
-def _factor_at(terms, vmin: float, vmax: float, matrix, last=None):
-    """LU of matrix(A(v0)) at a v0 in the range where it is well conditioned; None when it is singular everywhere.
-
-    With ``last``, those columns are moved to the end before factoring (:func:`_inverse_block`).
-    """
-    from scipy.linalg import lapack, lu_factor
-
+def _speeds(vmin: float, vmax: float):
+    """The shifts v0 tried, the range's geometric middle first."""
     v_mid = math.sqrt(vmin * vmax)
     for frac in (0.0, 0.137, -0.211, 0.293, -0.07):
-        v0 = v_mid * math.exp(frac * math.log(vmax / vmin)) if vmax > vmin else v_mid
-        B0 = matrix(state_matrix(terms, v0))
-        Bp = B0 if last is None else B0[:, np.concatenate([np.setdiff1d(np.arange(B0.shape[1]), last), last])]
-        with warnings.catch_warnings():  # a singular B0 is detected by its condition number below
-            warnings.simplefilter("ignore")
-            lu, piv = lu_factor(Bp, check_finite=False)
-        rcond, _ = lapack.dgecon(lu, np.abs(B0).sum(axis=0).max(), norm="1")
-        if rcond > 1e-11:
-            return v0, B0, (lu, piv)
-    return None
+        yield v_mid * math.exp(frac * math.log(vmax / vmin)) if vmax > vmin else v_mid
 
 
-def _inverse_block(lu, R: np.ndarray, C: np.ndarray) -> np.ndarray:
-    """(B0^-1)[C, R] from the LU (partial pivoting) of B0 with the columns C moved last.
-
-    With P B0[:, order] = L U, the last |C| unknowns of B0[:, order] x = e_r are U_CC^-1 times the last
-    |C| entries of L^-1 P e_r, which vanishes above the first row P sends an e_r to: only the trailing
-    part of the forward substitution and a |C| x |C| back substitution are done.
-    """
-    from scipy.linalg import solve_triangular
-
-    lu, piv = lu
-    N, m = lu.shape[0], C.size
-    perm = np.arange(N)  # the row interchanges as one permutation: (P b)[i] = b[perm[i]]
-    for i, p in enumerate(piv):
-        perm[i], perm[p] = perm[p], perm[i]
-    where = np.empty(N, dtype=int)
-    where[perm] = np.arange(N)  # row of P b that holds b[r]
-    start = int(min(where[R].min(), N - m))
-    rhs = np.zeros((N - start, R.size))
-    rhs[where[R] - start, np.arange(R.size)] = 1.0
-    y = solve_triangular(lu[start:, start:], rhs, lower=True, unit_diagonal=True, check_finite=False)
-    return solve_triangular(lu[N - m :, N - m :], y[N - m - start :], lower=False, check_finite=False)
+def _reduced_terms(terms, vmin: float, vmax: float, rows, cols) -> tuple[float, dict[int, np.ndarray], str]:
+    """v0 and (B0^-1 B_k)[C, C] for every k != 0: by A(v0)'s eigen-decomposition, else by an LU of B0."""
+    dep = {k: a for k, a in terms.items() if k}
+    for v0 in _speeds(vmin, vmax):
+        inv = pair_inverse(state_matrix(terms, v0))
+        if inv is not None:
+            return v0, {k: reduced_term(inv, a, cols) for k, a in dep.items()}, "eigen"
+    n = rows.size
+    R, C = pairs_touching(rows, n), pairs_touching(cols, n)
+    for v0 in _speeds(vmin, vmax):
+        W = lu_inverse_block(bialternate_sum(state_matrix(terms, v0)), R, C)  # (B0^-1)[C, R]
+        if W is not None:
+            return v0, {k: W @ bialternate_sum(a)[np.ix_(R, C)] for k, a in dep.items()}, "lu"
+    raise SingularPencilError(
+        "the crossing pencil det(2A(v) (.) I) vanishes at every speed (two eigenvalues of A(v) sum to zero at "
+        "all speeds, e.g. a rigid-body mode with a double zero eigenvalue): no isolated crossings to find"
+    )
 
 
-def _candidates_reduced(terms, vmin: float, vmax: float) -> tuple[np.ndarray, int]:
-    """Speeds u = 1/v with det(2A(v) (.) I) = 0 from the reduced companion; and the orders solved."""
+def _candidates_reduced(terms, vmin: float, vmax: float) -> tuple[np.ndarray, str]:
+    """Speeds u = 1/v with det(2A(v) (.) I) = 0 from the reduced companion; and the path that gave W."""
     n = next(iter(terms.values())).shape[0]
     dep = {k: a for k, a in terms.items() if k}
     if not dep:
-        return np.array([]), 0
+        return np.array([]), "none"
     rows = np.any([np.any(a != 0, axis=1) for a in dep.values()], axis=0)
     cols = np.any([np.any(a != 0, axis=0) for a in dep.values()], axis=0)
-    R, C = pairs_touching(rows, n), pairs_touching(cols, n)
-    found = _factor_at(terms, vmin, vmax, bialternate_sum, last=C)
-    if found is None:
-        raise SingularPencilError(
-            "the crossing pencil det(2A(v) (.) I) vanishes at every speed (two eigenvalues of A(v) sum to zero at "
-            "all speeds, e.g. a rigid-body mode with a double zero eigenvalue): no isolated crossings to find"
-        )
-    v0, B0, lu = found
+    v0, G, path = _reduced_terms(terms, vmin, vmax, rows, cols)
     u0 = 1.0 / v0
-    W = _inverse_block(lu, R, C)  # (B0^-1)[C, R]
     b = max(0, max(terms))
     D = b - min(0, min(terms))
-    m = C.size
-    L = [np.zeros((m, m)) for _ in range(D + 1)]
-    for j, c in enumerate(_shift_poly(0, b, u0)[: D + 1]):
-        L[j] += c * np.eye(m)
-    for k, a in dep.items():
-        G = W @ bialternate_sum(a)[np.ix_(R, C)]
-        for j, c in enumerate(_shift_poly(k, b, u0)[: D + 1]):
-            if c:
-                L[j] += c * G
-    lead = L[0][0, 0]  # u0**b
-    mu = np.linalg.eigvals(_companion([Lj / lead for Lj in L[1:]]))
+    m = pairs_touching(cols, n).size
+    # L_j = c_0j I + sum_k c_kj G_k; L_0 = u0**b I; the companion's first block row is -L_j / u0**b, j >= 1
+    shift = {k: _shift_poly(k, b, u0) / -(u0**b) for k in (0, *G)}
+    blocks = []
+    for j in range(1, D + 1):
+        parts = [shift[k][j] * Gk for k, Gk in G.items() if shift[k][j]] or [np.zeros((m, m))]
+        blocks.append(parts[0] + sum(parts[1:]) if len(parts) > 1 else parts[0])
+        blocks[-1].flat[:: m + 1] += shift[0][j]
+    mu = np.linalg.eigvals(_companion(blocks))
     big = np.abs(mu) > 1e-14 * max(1.0, np.abs(mu).max())
-    return u0 + 1.0 / mu[big], D * m
+    return u0 + 1.0 / mu[big], path
 
 
 def _candidates_divergence(terms, vmin: float, vmax: float) -> np.ndarray:
     """Speeds u = 1/v with det A(v) = 0 (a real eigenvalue through zero), by the same shift, unreduced."""
-    found = _factor_at(terms, vmin, vmax, lambda a: a)
-    if found is None:  # badly scaled or singular at every speed (a zero eigenvalue that never crosses)
+    for v0 in _speeds(vmin, vmax):
+        A0 = state_matrix(terms, v0)
+        try:
+            if np.linalg.norm(A0, 1) * np.linalg.norm(np.linalg.inv(A0), 1) < 1e11:
+                break
+        except np.linalg.LinAlgError:
+            pass
+    else:  # badly scaled or singular at every speed (a zero eigenvalue that never crosses)
         try:
             return _qz_candidates(terms, lambda a: a)
         except SingularPencilError:
             return np.array([])
-    v0, A0, _ = found
     u0 = 1.0 / v0
     b = max(0, max(terms))
     D = b - min(0, min(terms))
@@ -202,7 +201,7 @@ def _candidates_divergence(terms, vmin: float, vmax: float) -> np.ndarray:
                 L[j] = L[j] + c * a
     solved = np.linalg.solve(L[0], np.hstack(L[1:]))
     n = A0.shape[0]
-    mu = np.linalg.eigvals(_companion([solved[:, j * n : (j + 1) * n] for j in range(D)]))
+    mu = np.linalg.eigvals(_companion([-solved[:, j * n : (j + 1) * n] for j in range(D)]))
     big = np.abs(mu) > 1e-14 * max(1.0, np.abs(mu).max())
     return u0 + 1.0 / mu[big]
 
@@ -338,7 +337,6 @@ def crossings_qz(system, vmin: float = 1.0, vmax: float = 150.0) -> tuple[list[C
     eigensolves : int
         One generalized eigensolve plus the eigen-decompositions of A(v) of the polishing.
     """
-
     vmin, vmax = _check_range(vmin, vmax)
     terms = state_terms(system)
     b = max(0, max(terms))
