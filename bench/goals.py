@@ -89,8 +89,8 @@ def goals(n_designs: int = 10_000) -> list[tuple[str, str, str]]:
 
     first = railhunt.critical_speed(system, tol=0.01)
     for label, solver in (
-        ("NumPy assignment, as the CLI: no SciPy", assignment.linear_sum_assignment),
-        ("SciPy's compiled assignment, once loaded", None),
+        ("no SciPy loaded, as the CLI: NumPy fallback", assignment.linear_sum_assignment),
+        ("SciPy loaded: compiled fallback", None),
     ):
         if solver is None:
             import scipy.optimize  # noqa: F401
