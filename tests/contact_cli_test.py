@@ -109,7 +109,9 @@ def test_quasi_linear_command(capsys, tmp_path):
     d = json.loads(out)
     assert code == 0 and d["amplitude"] == pytest.approx([0.002, 0.003]) and d["conicity"][1] < d["conicity"][0]
     code, out2, _ = run(capsys, "critical-speed", "--contact", "S1002/60E1", "--amplitude", "3mm", "--json")
-    assert d["critical_speed"][1] == pytest.approx(json.loads(out2)["critical_speed"], rel=1e-12)
+    # quasi-linear takes the exact search, critical-speed the march: the same crossing to rounding, which for a
+    # crossing speed is ~1e-11 relative (Re lambda to ~1e-13 |lambda|, over a slope of ~0.02 1/s per m/s)
+    assert d["critical_speed"][1] == pytest.approx(json.loads(out2)["critical_speed"], rel=1e-10)
     assert (tmp_path / "q" / "quasilinear.png").exists()
 
 
