@@ -135,14 +135,13 @@ def _matched(pred: np.ndarray, lam: np.ndarray, tol: np.ndarray) -> np.ndarray:
     j = dist.argmin(axis=2)
     js = np.sort(j, axis=1)
     clash = np.flatnonzero((js[:, 1:] == js[:, :-1]).any(axis=1))
-    if clash.size:
-        from scipy.optimize import linear_sum_assignment  # compiled; its import is paid once per study
-
-        for k in clash:  # repeated eigenvalues (symmetric axles): assign
-            if np.all(np.isfinite(lam[k])):
-                j[k] = resolve_collisions(dist[k], j[k], linear_sum_assignment, tol=tol[k], points=(pred[k], lam[k]))
-            else:
-                j[k] = np.arange(j.shape[1])
+    # repeated eigenvalues (symmetric axles): the certified sorted pairing; its fallback, as the march alone
+    # (SciPy's assignment if loaded, else NumPy's), was needed by 0.055 collisions per random coach17 design
+    for k in clash:
+        if np.isfinite(lam[k]).all():
+            j[k] = resolve_collisions(dist[k], j[k], tol=tol[k], points=(pred[k], lam[k]))
+        else:
+            j[k] = np.arange(j.shape[1])
     return np.take_along_axis(lam, j, axis=1)
 
 
