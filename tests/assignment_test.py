@@ -81,9 +81,19 @@ def test_sorted_pairing_of_real_values_is_the_least_cost():
         assert d[np.arange(n), cols].sum() == pytest.approx(d[r, k].sum(), rel=1e-12, abs=1e-300)
 
 
-def test_sorted_pairing_of_complex_values_is_within_its_certificate_of_the_least():
-    """Conjugate pairs and clusters: whenever a pairing is returned, its sum exceeds the least by at most
-    SHARE * sum(tol); and the typical case (clusters of four nearly equal eigenvalues, far apart) is returned."""
+def _rows_pass(d, cols, tol):
+    """sorted_pairing's promise, row by row: zero reduced cost, or within SHARE * tol of the nearest column."""
+    near = d.min(axis=1)
+    reduced = d - near[:, None]
+    reduced -= reduced.min(axis=0)
+    rows = np.arange(d.shape[0])
+    return (reduced[rows, cols] <= 1e-12 * d.max()) | (d[rows, cols] - near <= SHARE * tol)
+
+
+def test_sorted_pairing_of_complex_values_keeps_its_promise_row_by_row():
+    """Conjugate pairs and clusters: whenever a pairing is returned, every row sits at zero reduced cost or
+    within SHARE * tol of its nearest column, and the sum exceeds the least by at most SHARE * sum(tol); the
+    typical case (clusters of four nearly equal eigenvalues, far apart) is returned."""
     rng = np.random.default_rng(7)
     accepted = 0
     for trial in range(400):
@@ -102,6 +112,7 @@ def test_sorted_pairing_of_complex_values_is_within_its_certificate_of_the_least
             continue
         accepted += 1
         assert np.unique(cols).size == 24
+        assert _rows_pass(d, cols, tol).all()
         assert d[np.arange(24), cols].sum() <= d[r, k].sum() + SHARE * tol.sum() + 1e-9
     assert accepted >= 300
 
@@ -111,16 +122,24 @@ def test_sorted_pairing_exchanges_and_declines_what_it_cannot_certify():
     q = np.array([1.0 + 5.0j, 1.5 + 1.0j])
     p = np.array([1.4 + 5.0j, 1.1 + 1.0j])
     assert sorted_pairing(_problem(p, q), p, q, np.array([1e-3, 1e-3])).tolist() == [0, 1]
-    # three rows nearest to one column: the reductions leave reduced costs 0.04, 0.02, 0 on the pairing (a
-    # bound, not the excess), so a tolerance whose share is below them is refused, a wider one accepted
+    # two distinct eigenvalues 0.053 apart near the axis (a bogie's two hunting pairs, met in a random coach17
+    # design): sorting pairs them exchanged (errors 0.073, 0.052), which is within SHARE * sum(tol) of the
+    # least sum; the row check refuses that and the exchange gives the least pairing (errors 0.109, 0.002)
+    p = np.array([-0.153 + 3.442j, -0.204 + 3.497j])
+    q = np.array([-0.2018 + 3.4958j, -0.2539 + 3.4837j])
+    d, tol = _problem(p, q), 0.5 * np.abs(p.real)
+    assert sorted_pairing(d, p, q, tol).tolist() == scipy_assignment(d)[1].tolist() == [1, 0]
+    # three rows nearest to one column, on a line Im = 1 (every pairing costs the same): the reductions leave
+    # reduced costs 0, 0.02, 0 on the sorted pairing and row 1 is 0.98 beyond its nearest, so it passes only
+    # when a tenth of its tolerance covers that
     p = np.array([0.0, 0.01, 0.02]) + 1j
     q = np.array([0.0, 1.0, 2.0]) + 1j
-    assert sorted_pairing(_problem(p, q), p, q, np.full(3, 1e-3)) is None
-    assert sorted_pairing(_problem(p, q), p, q, np.full(3, 1.0)).tolist() == [0, 1, 2]
+    assert sorted_pairing(_problem(p, q), p, q, np.full(3, 1.0)) is None
+    assert sorted_pairing(_problem(p, q), p, q, np.full(3, 10.0)).tolist() == [0, 1, 2]
     assert sorted_pairing(_problem(p, q), p, q) is None  # complex values and no tolerance: never certified
 
 
-def test_collisions_with_points_and_tolerances_agree_with_scipy():
+def test_collisions_are_paired_least_or_near_least_row_by_row():
     rng = np.random.default_rng(8)
     for _ in range(300):
         base = rng.normal(size=8) + 1j * rng.normal(size=8)
@@ -133,3 +152,10 @@ def test_collisions_with_points_and_tolerances_agree_with_scipy():
         theirs = resolve_collisions(dist, nearest, scipy_assignment)
         assert np.unique(ours).size == 16
         assert dist[np.arange(16), ours].sum() <= dist[np.arange(16), theirs].sum() + SHARE * tol.sum() + 1e-12
+    # a sub-problem the sorted pairing declines goes to the solver: the NumPy one solves the colliding rows
+    p = np.array([0.0, 0.01, 0.02, 5.0]) + 1j
+    q = np.array([0.0, 1.0, 2.0, 5.0]) + 1j
+    d = _problem(p, q)
+    got = resolve_collisions(d, d.argmin(axis=1), linear_sum_assignment, tol=np.full(4, 1e-3), points=(p, q))
+    assert got[3] == 3 and sorted(got[:3]) == [0, 1, 2]
+    assert d[np.arange(4), got].sum() == pytest.approx(d[scipy_assignment(d)].sum())

@@ -58,7 +58,7 @@ import math
 
 import numpy as np
 
-from railhunt.stability.assignment import resolve_collisions
+from railhunt.stability.assignment import linear_sum_assignment, resolve_collisions
 from railhunt.stability.eigvec import eigenvalue_slope, eigenvectors_of
 from railhunt.stability.modes import UNSTABLE_RATE, mode_from_eigenvector
 from railhunt.stability.result import CriticalSpeed, Crossing
@@ -223,12 +223,15 @@ def refine(terms, matrix, lo: float, hi: float, lam_lo, lam_hi, s_lo, s_hi, solv
     f(v) is the largest real part among the tracked eigenvalues, those unstable at ``hi`` and any
     found unstable at an iterate; a neutral mode (Re lambda = 0 at every speed) never decides the
     sign. At each iterate a tracked eigenvalue is the computed one nearest its chord between the
-    bracket's ends (no assignment: few are tracked). The first iterate is the earliest root of the
+    bracket's ends (an assignment only when two tracked ones share a nearest: the two bogies'
+    hunting pairs can lie 0.01 1/s apart). The first iterate is the earliest root of the
     tracked eigenvalues' cubic Hermite interpolants on the bracket, the next ones secant steps, each
     replaced by bisection when it would leave the bracket or would not halve it. The mode and slope
     of the crossing come from inverse iteration at the last iterate; when the last secant step is
-    below tol / 2 it is taken without a further eigensolve (the speed is then the secant's, and the
-    eigenvalue is moved to it along its slope; the eigenvector is the one within tol / 2 of it).
+    below tol / 2 it is taken without a further eigensolve: the speed is then the secant's, the
+    eigenvalue is moved to it along its slope, and the eigenvector and the slope are those at the
+    last speed evaluated, within tol / 2 of it (at tol = 0.01 m/s the slope differs from the one at
+    the crossing by ~3e-4 relative).
     """
     track = np.flatnonzero(lam_hi.real > UNSTABLE_RATE)
     h = hi - lo
@@ -239,7 +242,7 @@ def refine(terms, matrix, lo: float, hi: float, lam_lo, lam_hi, s_lo, s_hi, solv
     fp = s_lo[i].real + 2 * c2 * x + 3 * c3 * x**2  # the slope of that cubic at its root
     v = lo + x
     t_lo, t_hi = lam_lo[track], lam_hi[track]  # the tracked eigenvalues at the bracket's ends
-    v_old, f_old, v_next = None, 0.0, None
+    v_old, f_old, v_next, v_eval = None, 0.0, None, v
     for _ in range(60):
         if not lo < v < hi:
             v = 0.5 * (lo + hi)
@@ -247,7 +250,11 @@ def refine(terms, matrix, lo: float, hi: float, lam_lo, lam_hi, s_lo, s_hi, solv
         lam_v = np.linalg.eigvals(matrix(v))
         solves += 1
         chord = t_lo + (v - lo) / (hi - lo) * (t_hi - t_lo)
-        now = lam_v[np.abs(lam_v[None, :] - chord[:, None]).argmin(axis=1)]
+        dist = np.abs(lam_v[None, :] - chord[:, None])
+        k = dist.argmin(axis=1)
+        if np.bincount(k, minlength=lam_v.size).max() > 1:  # two tracked take one (bogies' hunting pairs)
+            k = linear_sum_assignment(dist)[1]
+        now = lam_v[k]
         new = lam_v.real > UNSTABLE_RATE
         new[np.isin(lam_v, now)] = False
         if new.any():  # eigenvalues unstable here that no tracked one leads to: tracked from now on
@@ -269,7 +276,9 @@ def refine(terms, matrix, lo: float, hi: float, lam_lo, lam_hi, s_lo, s_hi, solv
         if abs(v_new - v) <= 0.5 * tol:  # secant steps converge superlinearly: v_new is well inside tol
             v_next = v_new
             break
-        v = v_new
+        v_eval, v = v, v_new
+    else:
+        v = v_eval  # 60 iterations without convergence (never seen): the last speed evaluated
     crit = now[int(np.argmax(now.real))]
     A = matrix(v)
     k = int(np.argmin(np.abs(lam_v - crit)))

@@ -5,8 +5,8 @@ symmetric axles the nearest-neighbour matches collide and an assignment decides.
 one does (:func:`sorted_pairing`): the colliding predictions and the eigenvalues left to them are
 sorted alike (side of the real axis, then real part) and paired in that order, which is the least
 summed distance outright when they are all real (points on a line), and otherwise is improved by
-exchanges and kept when a certificate from the row and column reductions bounds its excess over
-the least sum by a fifth of the march's tolerances. Otherwise SciPy's
+exchanges and kept when every row either sits where the row and column reductions put it or is
+within a tenth of the march's tolerance of its nearest eigenvalue. Otherwise SciPy's
 ``linear_sum_assignment`` would do, but importing ``scipy.optimize`` costs about 0.3 s, more than a
 whole critical-speed search; this is the shortest-augmenting-path Hungarian method with potentials
 (Kuhn 1955, Munkres 1957; the O(n^2 m) form of Jonker & Volgenant, Computing 38, 1987), one row
@@ -21,8 +21,8 @@ import numpy as np
 
 __all__ = ["linear_sum_assignment", "resolve_collisions", "sorted_pairing", "default_solver", "SHARE"]
 
-#: The share of each row's tolerance by which a pairing from :func:`sorted_pairing` may exceed the least sum.
-SHARE = 0.2
+#: The share of its tolerance by which a row paired by :func:`sorted_pairing` may be farther than its nearest column.
+SHARE = 0.1
 
 
 def linear_sum_assignment(cost) -> tuple[np.ndarray, np.ndarray]:
@@ -84,13 +84,15 @@ def linear_sum_assignment(cost) -> tuple[np.ndarray, np.ndarray]:
 
 
 def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=None, *, tol=None, points=None) -> np.ndarray:
-    """Distinct columns for rows whose nearest columns collide, by the least summed distance.
+    """Distinct columns for rows whose nearest columns collide: a least or a checked near-least pairing.
 
     The rows without a collision keep their nearest column; the colliding rows share out the
     columns no other row holds alone (the eigenvalues repeated across the wheelsets: 8 to 20 rows).
     Given the ``points``, that square sub-problem goes first to :func:`sorted_pairing`, whatever the
-    solver (about 25 us). When it declines, the solver decides: a compiled one (SciPy's) takes the
-    whole problem, this module's :func:`linear_sum_assignment` the sub-problem.
+    solver (about 25 us): its answer is least, or has every row within ``SHARE * tol`` of its
+    nearest column or at zero reduced cost. When it declines, the solver decides: a compiled one
+    (SciPy's) takes the whole problem, this module's :func:`linear_sum_assignment` the sub-problem
+    (least on it; keeping the other rows at their nearest column is not always least for the whole).
 
     Parameters
     ----------
@@ -102,8 +104,8 @@ def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=None, *, to
         The assignment, ``solver(cost) -> (rows, cols)``. Default: SciPy's compiled
         ``linear_sum_assignment`` when ``scipy.optimize`` is already imported (about 10 us), else this
         module's (about 0.4 ms, and no 0.3 s import of ``scipy.optimize`` for a critical speed from the
-        command line). Both give the least cost; exactly repeated eigenvalues may be paired differently,
-        which moves a critical speed by round-off only.
+        command line). Exactly repeated eigenvalues may be paired differently by the two, which moves
+        a critical speed by round-off only.
     tol : numpy.ndarray, optional
         Per row, the tolerance of the prediction (the march's theta d_i), for :func:`sorted_pairing`.
     points : tuple of numpy.ndarray, optional
@@ -136,19 +138,27 @@ def resolve_collisions(dist: np.ndarray, nearest: np.ndarray, solver=None, *, to
 
 
 def sorted_pairing(dist: np.ndarray, p: np.ndarray, q: np.ndarray, tol: np.ndarray | None = None):
-    """A pairing of a square problem by sorting, certified near-least; None when it cannot be certified.
+    """A pairing of a square problem by sorting, checked row by row; None when a row fails the check.
 
     Rows (values ``p``) and columns (values ``q``) are sorted alike, by the side of the real axis
     (below, on, above: a real matrix's eigenvalues are real or come in conjugate pairs) and then by
     real part, and paired in that order. For real values this is the least summed distance: on a
     line, a crossed pair (x1 < x2 paired with y1 > y2) never costs less than the uncrossed one,
     the distance being convex in x - y (the Monge property; Burkard, Dell'Amico & Martello,
-    *Assignment Problems*, SIAM 2009, section 5.4). Otherwise the pairing is certified by the row
-    and column reductions (Kuhn 1955): with u_i = min_j dist[i, j] and
-    w_j = min_i (dist[i, j] - u_i), every pairing costs at least sum u + sum w, so a pairing whose
-    reduced costs r_i = dist[i, c_i] - u_i - w_{c_i} are each at most ``SHARE * tol[i]`` exceeds
-    the least summed distance by at most ``SHARE * sum(tol)``. While the certificate fails, the
-    exchange of two rows' columns that lowers the sum most is made (at most ``len(p)`` times).
+    *Assignment Problems*, SIAM 2009, section 5.4). Otherwise the pairing is checked row by row
+    against the row and column reductions (Kuhn 1955): with u_i = min_j dist[i, j] (the nearest
+    column's distance) and w_j = min_i (dist[i, j] - u_i), row i passes when its reduced cost
+    dist[i, c_i] - u_i - w_{c_i} is zero (it sits where the reductions put it) or when its distance
+    is within ``SHARE * tol[i]`` of its nearest column's, so that no pairing at all could bring it
+    closer by more than that. A pairing whose rows all pass is a least one when every reduced cost
+    is zero, and otherwise exceeds the least summed distance by at most ``SHARE`` times the summed
+    tolerances of the rows that passed by nearness (LP duality: every pairing costs at least
+    sum u + sum w). Two distinct eigenvalues exchanged between their predictions fail it: the
+    exchanged row is neither at zero reduced cost nor near its nearest. Those are the nearly
+    repeated eigenvalues of symmetric wheelsets: within a cluster the pairing hardly matters and
+    rows pass by nearness; between clusters and for pairs the reductions certify. While some row
+    fails, the exchange of two rows' columns that lowers the sum most is made (at most ``len(p)``
+    times); then the caller's solver decides.
 
     Parameters
     ----------
@@ -181,11 +191,16 @@ def sorted_pairing(dist: np.ndarray, p: np.ndarray, q: np.ndarray, tol: np.ndarr
         return None
     k = p.size
     idx = np.arange(k)
-    reduced = dist - dist.min(axis=1)[:, None]
+    near = dist.min(axis=1)
+    reduced = dist - near[:, None]
     reduced -= reduced.min(axis=0)
-    limit = SHARE * tol
+    exact, limit = 1e-12 * dist.max(), SHARE * tol
+
+    def certified(c):
+        return ((reduced[idx, c] <= exact) | (dist[idx, c] - near <= limit)).all()
+
     for _ in range(k):
-        if (reduced[idx, cols] <= limit).all():
+        if certified(cols):
             return cols
         D = dist[:, cols]
         now = D[idx, idx]
@@ -193,9 +208,9 @@ def sorted_pairing(dist: np.ndarray, p: np.ndarray, q: np.ndarray, tol: np.ndarr
         best = gain.argmax()
         if gain.flat[best] <= 1e-12 * now.sum():
             return None
-        i, m = divmod(int(best), k)
-        cols[i], cols[m] = cols[m], cols[i]
-    return cols if (reduced[idx, cols] <= limit).all() else None
+        i, j = divmod(int(best), k)
+        cols[i], cols[j] = cols[j], cols[i]
+    return cols if certified(cols) else None
 
 
 def default_solver():
