@@ -57,6 +57,7 @@ def march_many(systems, vmin: float, vmax: float, tol: float = 1e-6, tangency: f
     except np.linalg.LinAlgError:  # a defective eigenvalue somewhere: each design alone
         return [ad.march(s, vmin, vmax, tol, tangency) for s in systems]
     s_a = np.einsum("dij,dji->di", Xi, (-1 * A1 * vmin ** (-2)) @ X)
+    stack = _Stack(A0, A1)
     N = len(systems)
     out: list = [None] * N
     solves = np.ones(N, dtype=int)
@@ -76,7 +77,7 @@ def march_many(systems, vmin: float, vmax: float, tol: float = 1e-6, tangency: f
         ha = np.where(ahead.any(axis=1), np.minimum(ha, np.maximum(ad.LAND * first, 1e3 * h_min)), ha)
         b = np.minimum(a[idx] + ha, vmax)
         ha = b - a[idx]
-        lam_b = np.linalg.eigvals(A0[idx] + A1[idx] * (1.0 / b)[:, None, None])
+        lam_b = np.linalg.eigvals(stack.at(idx, b))
         solves[idx] += 1
         pred = la + ha[:, None] * sa
         lam_m = _matched(pred, lam_b, ad.THETA * d[idx])
@@ -127,6 +128,28 @@ def march_many(systems, vmin: float, vmax: float, tol: float = 1e-6, tangency: f
         going = idx[cut | on]
         idx = going
     return out
+
+
+class _Stack:
+    """A0 + A1 / v of chosen designs, each at its own speed, bit for bit as ``a0 + a1 * (1.0 / v)``.
+
+    A1 (the creep damping over v) is non-zero on few entries (12 of 34 x 34 for coach17): off them,
+    a0 + a1 * (1 / v) is a0 + a1 exactly (a1 a signed zero, 1 / v > 0), so only those entries are
+    recomputed at each speed.
+    """
+
+    def __init__(self, A0: np.ndarray, A1: np.ndarray):
+        N = A0.shape[0]
+        self.flat = np.flatnonzero(np.any(A1 != 0, axis=0))  # entries of the n x n matrix where some A1 is non-zero
+        self.fixed = A0 + A1
+        self.a0 = A0.reshape(N, -1)[:, self.flat]
+        self.a1 = A1.reshape(N, -1)[:, self.flat]
+
+    def at(self, idx: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """The matrices of designs ``idx`` at speeds ``v`` (one per design), a new (len(idx), n, n) array."""
+        out = self.fixed[idx]
+        out.reshape(len(idx), -1)[:, self.flat] = self.a0[idx] + self.a1[idx] * (1.0 / v)[:, None]
+        return out
 
 
 def _matched(pred: np.ndarray, lam: np.ndarray, tol: np.ndarray) -> np.ndarray:
