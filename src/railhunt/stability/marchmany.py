@@ -4,20 +4,26 @@ Every design of a batch of the paper's class (A(v) = A0 + A1 / v, the same order
 same rules and numbers as :func:`railhunt.stability.adaptive.march` (the argument for why a step
 never passes over a window is that module's): one eigen-decomposition of the whole stack at vmin,
 then at each round the eigenvalues of every still-marching design at its own next speed in one
-call, the matching, error test, step control and slopes done on arrays. A design whose step ends
-unstable is refined alone (:func:`railhunt.stability.adaptive.refine`). What it saves is Python's
-overhead per step: 300 random coach17 designs took about two thirds of the time of the same
-marches one by one (the eigenvalue solves are then about half of the time).
+call, the matching, error test, step control and slopes done on arrays. The designs whose step
+ends unstable are refined together at the end, with the rules and numbers of
+:func:`railhunt.stability.adaptive.refine` (each iteration's eigenvalues of all of them in one call,
+the first iterates' cubic roots and the crossings' eigenvectors batched too). A1 is non-zero on
+few entries, so only those are recomputed at each speed. The results equal the lone marches bit
+for bit. What it saves is Python's overhead per step: on 200 random coach17 designs the lockstep
+march costs about 28 eigensolves' time per design for 23 eigensolves.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
 from railhunt.stability import adaptive as ad
 from railhunt.stability.assignment import resolve_collisions
+from railhunt.stability.eigvec import eigenvalue_slope, eigenvectors_of
 from railhunt.stability.modes import UNSTABLE_RATE
-from railhunt.stability.speedpoly import state_terms
+from railhunt.stability.speedpoly import state_derivative, state_terms
 
 __all__ = ["march_many"]
 
@@ -70,6 +76,7 @@ def march_many(systems, vmin: float, vmax: float, tol: float = 1e-6, tangency: f
     for i in np.flatnonzero(lam.real.max(axis=1) > UNSTABLE_RATE):
         out[i] = ad.MarchResult("unstable_at_vmin", vmin, lam[i], X[i], solves=1)
     idx = np.flatnonzero(lam.real.max(axis=1) <= UNSTABLE_RATE)
+    brackets = []  # the designs whose step ends unstable: (design, lo, hi, lam_lo, lam_hi, s_lo, s_hi, solves)
     while idx.size:
         la, sa, ha = lam_a[idx], s_a[idx], h[idx]
         ahead = (sa.real > 0) & (la.real < -ad.D_MIN)  # land a little past the first predicted crossing
@@ -104,17 +111,21 @@ def march_many(systems, vmin: float, vmax: float, tol: float = 1e-6, tangency: f
                     finite[cut], np.min(ad.THETA * d_step[cut] / np.maximum(err[cut], 1e-300), axis=1), 0.0
                 )
             h[idx[cut]] = np.maximum(h_min, ha[cut] * np.minimum(0.5, np.maximum(0.1, 0.9 * np.sqrt(ratio))))
-        # accepted steps: the ones that end unstable, near a tangency or at vmax are finished one by one
+        # accepted steps: the ones that end unstable are refined at the end, all together; the ones near
+        # a tangency or at vmax are finished one by one
         ok = ~rejected
         ra, rb = la.real, lam_m.real
         near = (sa.real > 0) & (s_b.real < 0) & (np.maximum(ra, rb) > -100 * tangency)
-        special = ok & ((rb.max(axis=1) > UNSTABLE_RATE) | near.any(axis=1) | (b >= vmax))
+        unstable = ok & (rb.max(axis=1) > UNSTABLE_RATE)
+        for r in np.flatnonzero(unstable):  # bracketed: refined below, all together
+            i = idx[r]
+            brackets.append((i, a[i], b[r], la[r], lam_m[r], sa[r], s_b[r], int(solves[i])))
+            out[i] = brackets[-1]
+        special = ok & ~unstable & (near.any(axis=1) | (b >= vmax))
         for r in np.flatnonzero(special):
             i = idx[r]
-            out[i] = _after_step(
-                terms[i], a[i], b[r], ha[r], la[r], lam_m[r], sa[r], s_b[r], solves[i], vmax, tol, tangency
-            )
-        on = ok & ~special
+            out[i] = _after_step(a[i], b[r], ha[r], la[r], lam_m[r], sa[r], s_b[r], solves[i], vmax, tangency)
+        on = ok & ~unstable & ~special
         for r in np.flatnonzero(special):
             if out[idx[r]] is None:
                 on[r] = True
@@ -125,8 +136,9 @@ def march_many(systems, vmin: float, vmax: float, tol: float = 1e-6, tangency: f
             a[i], lam_a[i], s_a[i] = b[on], lam_m[on], s_b[on]
             d[i] = np.maximum(np.abs(lam_a[i].real), ad.D_MIN)
             h[i] = ha[on] * np.minimum(ad.GROW, np.maximum(0.3, 0.9 * grow))
-        going = idx[cut | on]
-        idx = going
+        idx = idx[cut | on]
+    for (i, *_), r in zip(brackets, _refine_many(stack, terms, brackets, tol)):
+        out[i] = r
     return out
 
 
@@ -169,10 +181,8 @@ def _matched(pred: np.ndarray, lam: np.ndarray, tol: np.ndarray) -> np.ndarray:
     return np.take_along_axis(lam, j, axis=1)
 
 
-def _after_step(terms, a, b, h, lam_a, lam_m, s_a, s_b, solves, vmax, tol, tangency):
-    """An accepted step's outcome: refined crossing, confirmation, stable at vmax, or None to go on."""
-    if lam_m.real.max() > UNSTABLE_RATE:
-        return ad.refine(terms, ad.assembler(terms), a, b, lam_a, lam_m, s_a, s_b, int(solves), tol)
+def _after_step(a, b, h, lam_a, lam_m, s_a, s_b, solves, vmax, tangency):
+    """An accepted step's outcome that ends stable: confirmation, stable at vmax, or None to go on."""
     ra, rb = lam_a.real, lam_m.real
     turning = (s_a.real > 0) & (s_b.real < 0)
     for k in np.flatnonzero(turning & (np.maximum(ra, rb) > -100 * tangency)):
@@ -181,3 +191,153 @@ def _after_step(terms, a, b, h, lam_a, lam_m, s_a, s_b, solves, vmax, tol, tange
     if b >= vmax:
         return ad.MarchResult("stable", None, solves=int(solves))
     return None
+
+
+def _cubic(ra, rb, sa, sb, h):
+    """(c2, c3) of the cubic Hermite interpolant ra + sa x + c2 x^2 + c3 x^3, as the lone march computes them."""
+    c2 = (3 * (rb - ra) / h - 2 * sa - sb) / h
+    c3 = (sa + sb - 2 * (rb - ra) / h) / h**2
+    return c2, c3
+
+
+def _first_roots(jobs) -> list:
+    """Per job, the first root in (0, h) of each tracked eigenvalue's cubic (the chord's root when none).
+
+    The cubics' roots are the eigenvalues of the companion matrices :func:`numpy.roots` builds, all of
+    them in one call; a cubic of lower degree (or with a root at 0) goes to ``numpy.roots`` itself.
+    """
+    items, coefs, counts = [], [], []
+    for lo, hi, lam_lo, lam_hi, s_lo, s_hi in jobs:
+        h = hi - lo
+        track = np.flatnonzero(lam_hi.real > UNSTABLE_RATE)
+        counts.append(track.size)
+        for i in track:
+            ra, rb, sa, sb = lam_lo[i].real, lam_hi[i].real, s_lo[i].real, s_hi[i].real
+            c2, c3 = _cubic(ra, rb, sa, sb, h)
+            items.append((int(i), ra, rb, h))
+            coefs.append((c3, c2, sa, ra))
+    P = np.array(coefs, dtype=float).reshape(-1, 4)
+    cubic = (P[:, 0] != 0) & (P[:, 3] != 0) & np.isfinite(P).all(axis=1)
+    C = np.zeros((int(cubic.sum()), 3, 3))
+    C[:, 1, 0] = C[:, 2, 1] = 1.0
+    C[:, 0, :] = -P[cubic, 1:] / P[cubic, :1]
+    found = iter(np.linalg.eigvals(C) if len(C) else ())
+    out, k = [], 0
+    for count in counts:
+        roots = {}
+        for _ in range(count):
+            i, ra, rb, h = items[k]
+            z = next(found) if cubic[k] else np.roots(P[k])
+            inside = [x.real for x in z if abs(x.imag) < 1e-9 * h and 0 < x.real < h]
+            roots[i] = min(inside) if inside else -ra * h / (rb - ra)
+            k += 1
+        out.append(roots)
+    return out
+
+
+class _Bracket:
+    """One design's secant iteration of :func:`railhunt.stability.adaptive.refine`, one eigensolve at a time."""
+
+    def __init__(self, design, lo, hi, lam_lo, lam_hi, s_lo, s_hi, solves, roots):
+        i = min(roots, key=roots.get)
+        x = roots[i]
+        c2, c3 = _cubic(lam_lo[i].real, lam_hi[i].real, s_lo[i].real, s_hi[i].real, hi - lo)
+        self.fp = s_lo[i].real + 2 * c2 * x + 3 * c3 * x**2  # the slope of that cubic at its root
+        self.design, self.lo, self.hi, self.v, self.solves = design, lo, hi, lo + x, solves
+        track = np.array(sorted(roots), dtype=int)
+        self.t_lo, self.t_hi = lam_lo[track], lam_hi[track]
+        self.v_old, self.f_old, self.v_next, self.count, self.done = None, 0.0, None, 0, False
+
+    def speed(self) -> float:
+        """The next iterate (bisection when the last one left the bracket)."""
+        if not self.lo < self.v < self.hi:
+            self.v = 0.5 * (self.lo + self.hi)
+        self.width = self.hi - self.lo
+        return self.v
+
+    def take(self, lam_v: np.ndarray, tol: float) -> None:
+        """One iteration with the eigenvalues at :meth:`speed`: the bracket, the next iterate, or done."""
+        v, lo, hi = self.v, self.lo, self.hi
+        self.solves += 1
+        self.count += 1
+        chord = self.t_lo + (v - lo) / (hi - lo) * (self.t_hi - self.t_lo)
+        now = lam_v[np.abs(lam_v[None, :] - chord[:, None]).argmin(axis=1)]
+        new = lam_v.real > UNSTABLE_RATE
+        new[np.isin(lam_v, now)] = False
+        if new.any():  # eigenvalues unstable here that no tracked one leads to: tracked from now on
+            now = np.concatenate([now, lam_v[new]])
+            self.t_lo, self.t_hi = np.concatenate([self.t_lo, lam_v[new]]), np.concatenate([self.t_hi, lam_v[new]])
+        self.now, self.lam_v = now, lam_v
+        f = now.real.max()
+        if f > 0:
+            hi, self.t_hi = v, now
+        else:
+            lo, self.t_lo = v, now
+        self.lo, self.hi = lo, hi
+        if hi - lo <= tol:
+            self.done = True
+            return
+        fp = self.fp
+        if self.v_old is not None and v != self.v_old:
+            fp = self.fp = (f - self.f_old) / (v - self.v_old)
+        self.v_old, self.f_old = v, f
+        v_new = v - f / fp if fp > 0 and math.isfinite(fp) else 0.5 * (lo + hi)
+        if not lo < v_new < hi or (hi - lo > 0.5 * self.width and abs(v_new - v) > 0.25 * (hi - lo)):
+            v_new = 0.5 * (lo + hi)
+        if abs(v_new - v) <= 0.5 * tol:  # secant steps converge superlinearly: v_new is well inside tol
+            self.v_next, self.done = v_new, True
+            return
+        self.v = v_new
+        self.done = self.count >= 60
+
+
+def _refine_many(stack, terms, brackets, tol: float) -> list:
+    """:func:`railhunt.stability.adaptive.refine` of each bracket, the eigensolves of one iteration in one call.
+
+    The same rules and numbers, design by design: the first iterates' cubic roots from one call on
+    all companion matrices, each iteration's eigenvalues of every design still iterating from one
+    call, and the crossing's eigenvectors by inverse iteration in one batched solve.
+    """
+    if not brackets:
+        return []
+    roots = _first_roots([b[1:7] for b in brackets])
+    its = [_Bracket(*b, r) for b, r in zip(brackets, roots)]
+    live = its
+    while live:
+        v = np.array([it.speed() for it in live])
+        lams = np.linalg.eigvals(stack.at(np.array([it.design for it in live]), v))
+        for it, lam_v in zip(live, lams):
+            it.take(lam_v, tol)
+        live = [it for it in live if not it.done]
+    ks = []
+    for it in its:
+        lam_v = it.lam_v
+        crit = it.now[int(np.argmax(it.now.real))]
+        k = int(np.argmin(np.abs(lam_v - crit)))
+        if lam_v[k].imag < 0:  # of a complex pair, the one with Im >= 0
+            k = int(np.argmin(np.abs(lam_v - np.conj(lam_v[k]))))
+        ks.append(k)
+    A = stack.at(np.array([it.design for it in its]), np.array([it.v for it in its]))
+    lam = np.array([it.lam_v[k] for it, k in zip(its, ks)])
+    vecs = _eigenvectors(A, lam)
+    out = []
+    for it, lam_k, (x, y) in zip(its, lam, vecs):
+        rate = eigenvalue_slope(x, y, state_derivative(terms[it.design], it.v))
+        v = it.v
+        if it.v_next is not None:
+            lam_k, v = lam_k + (it.v_next - v) * rate, it.v_next
+        out.append(ad.MarchResult("critical", float(v), lam_k, x, rate.real, it.solves))
+    return out
+
+
+def _eigenvectors(A: np.ndarray, lam: np.ndarray) -> list:
+    """:func:`railhunt.stability.eigvec.eigenvectors_of` of each (A[k], lam[k]), the solves batched."""
+    n = A.shape[-1]
+    S = A - lam[:, None, None] * np.eye(n)
+    start = np.broadcast_to(np.linspace(1.0, 2.0, n)[:, None], (len(A), n, 1))
+    try:
+        X = np.linalg.solve(S, start)[..., 0]
+        Y = np.linalg.solve(np.conj(S).transpose(0, 2, 1), start)[..., 0]
+    except np.linalg.LinAlgError:  # an exactly singular one: each alone (which shifts it)
+        return [eigenvectors_of(a, z) for a, z in zip(A, lam)]
+    return [(x / np.linalg.norm(x), y / np.linalg.norm(y)) for x, y in zip(X, Y)]
