@@ -93,12 +93,15 @@ BLAS_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THR
 
 
 def pin_blas_to_one_thread() -> None:
-    """In a (forked) worker: limit the BLAS library NumPy uses to one thread.
+    """In a (forked) worker: limit the BLAS libraries to one thread.
 
-    The environment variables are read only when the library loads, which in a forked worker has
-    already happened; so threadpoolctl when it is installed, else OpenBLAS's own setter from the
-    library bundled with NumPy's wheel. Anything else is left as it is.
+    The environment variables are read only when a library loads: set here, they pin the ones the
+    worker loads later (SciPy's own OpenBLAS, loaded with ``scipy.optimize``: left at its default
+    thread pool, it made the workers' marches about 15 % slower). NumPy's, loaded before the fork,
+    is pinned by threadpoolctl when it is installed, else by OpenBLAS's own setter from the library
+    bundled with NumPy's wheel, whose idle thread pool is then shut down. Anything else is left as it is.
     """
+    os.environ.update({k: "1" for k in BLAS_THREAD_VARIABLES})
     try:
         from threadpoolctl import threadpool_limits
 
@@ -120,6 +123,8 @@ def pin_blas_to_one_thread() -> None:
         for name in ("scipy_openblas_set_num_threads64_", "openblas_set_num_threads64_", "openblas_set_num_threads"):
             if hasattr(lib, name):
                 getattr(lib, name)(1)
+                if hasattr(lib, "blas_thread_shutdown_"):  # its threads are started again if ever needed
+                    lib.blas_thread_shutdown_()
                 return
 
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import math
 import os
 from dataclasses import dataclass, field
@@ -20,11 +19,20 @@ __all__ = ["StudyResult", "MapResult", "study", "study_map", "values_from_range"
 MAP_LIMIT = 2500
 
 
-@functools.lru_cache(maxsize=8)
-def _model(ref: str):
-    from railhunt.model.load import load_model
+#: The models the tasks use, by reference: the caller's own, so that forked workers inherit it loaded.
+_MODELS: dict = {}
 
-    return load_model(ref, allow_edited=True)  # the calling process has already refused an edited module
+
+def _model(ref: str):
+    model = _MODELS.get(ref)
+    if model is None:
+        from railhunt.model.load import load_model
+
+        if len(_MODELS) >= 8:
+            _MODELS.clear()
+        # the calling process has already refused an edited module
+        model = _MODELS[ref] = load_model(ref, allow_edited=True)
+    return model
 
 
 def _evaluate(task) -> list[tuple]:
@@ -60,18 +68,37 @@ def evaluate(model, params, designs: list[dict], *, options: dict, **run) -> lis
     for d in designs[:1]:
         for name in d:
             model.parameter_info(name)
-    # ~4 tasks per core, at least 25 designs each so that continuation has neighbours; the same chunks
-    # however the tasks run, so serial, process-pool and Dask runs give the same numbers
-    # (with continuation, one task per core: each task's first design is marched, the others continued)
-    per_core = 1 if options.get("continuation") else 4
-    chunk = max(1, min(200, max(25, math.ceil(len(designs) / (per_core * (os.cpu_count() or 1))))))
-    row = options.get("row_length")
-    if row:
-        chunk = max(row, chunk // row * row)  # whole rows per task
     base = (model.ref, _preset(params), _explicit(params))
-    tasks = [(*base, designs[i : i + chunk], options) for i in range(0, len(designs), chunk)]
+    tasks, start = [], 0
+    for size in _chunk_sizes(len(designs), options, os.cpu_count() or 1):
+        tasks.append((*base, designs[start : start + size], options))
+        start += size
+    if model.ref:
+        _MODELS[model.ref] = model  # the caller's model: a forked worker need not load it again
     results = map_tasks(_evaluate, tasks, **run)
     return [row for chunk_rows in results for row in chunk_rows]
+
+
+def _chunk_sizes(n: int, options: dict, cores: int) -> list[int]:
+    """The designs per task: the same chunks however the tasks run (serial, process pool, Dask).
+
+    With continuation, one task per core (each task's first design is marched, the others continued),
+    at least 25 designs each so that continuation has neighbours, whole rows of a map. Independent
+    designs: tasks of up to 200 designs (the lockstep march's batch), towards the end a quarter of
+    each core's share of what is left, down to 25, so that the cores finish together.
+    """
+    row = options.get("row_length")
+    if options.get("continuation") or row:
+        per_core = 1 if options.get("continuation") else 4
+        chunk = max(1, min(200, max(25, math.ceil(n / (per_core * cores)))))
+        if row:
+            chunk = max(row, chunk // row * row)  # whole rows per task
+        return [min(chunk, n - i) for i in range(0, n, chunk)]
+    sizes, left = [], n
+    while left > 0:
+        sizes.append(min(left, max(25, min(200, math.ceil(left / (4 * cores))))))
+        left -= sizes[-1]
+    return sizes
 
 
 def values_from_range(start: float, stop: float, n: int, name: str = "range") -> np.ndarray:
