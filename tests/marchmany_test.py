@@ -1,0 +1,60 @@
+"""The lockstep march of many designs: the lone march's numbers bit for bit; the tasks of a study."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from railhunt.stability.adaptive import march
+from railhunt.stability.marchmany import march_many
+from railhunt.studies.batch import design_systems
+from railhunt.studies.study import _chunk_sizes
+
+STIFF_AND_DAMP = ("kcx", "kcy", "kcz", "kox", "koy", "koz", "rho_cx", "rho_cy", "rho_cz", "rho_ox")
+
+
+def designs(coach17, n: int, seed: int) -> list:
+    base = coach17.parameters()
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        d = {k: base[k] * 3.0 ** rng.uniform(-1, 1) for k in STIFF_AND_DAMP}
+        d["gamma"] = rng.uniform(0.05, 0.4)
+        out.append(base.updated(d, "test"))
+    return out
+
+
+@pytest.mark.parametrize("tol", [0.01, 1e-6])
+def test_lockstep_refinement_is_the_lone_march_bit_for_bit(coach17, tol):
+    """Refined together, each design gets the speed, eigenvalue, eigenvector, slope and solves of its own march."""
+    import scipy.optimize  # noqa: F401  (both then pair exactly repeated eigenvalues with the same solver)
+
+    systems = design_systems(coach17, designs(coach17, 24, seed=11))
+    got = march_many(systems, 1.0, 150.0, tol=tol)
+    critical = 0
+    for system, r in zip(systems, got):
+        alone = march(system, 1.0, 150.0, tol=tol)
+        assert (r.status, r.solves, r.speed, r.confirm) == (alone.status, alone.solves, alone.speed, alone.confirm)
+        if alone.status == "critical":
+            critical += 1
+            assert r.lam == alone.lam and r.slope == alone.slope
+            assert np.array_equal(r.vec, alone.vec)
+    assert critical >= 12  # the refinement was exercised on many designs at once
+
+
+def test_a_design_alone_in_its_batch_is_marched_as_in_a_crowd(coach17):
+    systems = design_systems(coach17, designs(coach17, 6, seed=3))
+    crowd = march_many(systems, 1.0, 150.0, tol=1e-4)
+    for k, system in enumerate(systems):
+        (one,) = march_many([system], 1.0, 150.0, tol=1e-4)
+        assert (one.status, one.solves, one.speed) == (crowd[k].status, crowd[k].solves, crowd[k].speed)
+
+
+@pytest.mark.parametrize("n", [1, 24, 199, 200, 201, 2000, 10_000])
+def test_study_tasks_cover_every_design_once_and_shrink_towards_the_end(n):
+    sizes = _chunk_sizes(n, {"continuation": False}, 2)
+    assert sum(sizes) == n and all(0 < s <= 200 for s in sizes)
+    assert sizes == sorted(sizes, reverse=True)
+    assert sizes[-1] <= 25 or len(sizes) == 1
+    with_rows = _chunk_sizes(n * 10, {"continuation": True, "row_length": 10}, 2)
+    assert sum(with_rows) == n * 10 and all(s % 10 == 0 for s in with_rows)
