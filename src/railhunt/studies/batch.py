@@ -80,9 +80,9 @@ def design_systems(model, params_list) -> list:
     zero, eye = np.zeros((N, n, n)), np.broadcast_to(np.eye(n), (N, n, n))
     A0 = np.block([[zero, eye], [-MiK, -MiC0]])
     A1 = np.block([[zero, zero], [zero, -MiC1]])
-    out = []
+    out, singular = [], np.linalg.cond(M) > 1e12
     for i in range(N):
-        if np.linalg.cond(M[i]) > 1e12:
+        if singular[i]:
             out.append(model.system(params_list[i]))  # raises the model's own error
             continue
         out.append(
