@@ -9,8 +9,9 @@ ends unstable are refined together at the end, with the rules and numbers of
 :func:`railhunt.stability.adaptive.refine` (each iteration's eigenvalues of all of them in one call,
 the first iterates' cubic roots and the crossings' eigenvectors batched too). A1 is non-zero on
 few entries, so only those are recomputed at each speed. The results equal the lone marches bit
-for bit. What it saves is Python's overhead per step: on 200 random coach17 designs the lockstep
-march costs about 28 eigensolves' time per design for 23 eigensolves.
+for bit. What it saves is Python's overhead per step: on 200 random coach17 designs a study's
+chunk costs about 30 eigensolves' time per design for 23 eigensolves (the matching of repeated
+eigenvalues is about a fifth of it).
 """
 
 from __future__ import annotations
