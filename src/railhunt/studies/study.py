@@ -24,15 +24,13 @@ _MODELS: dict = {}
 
 
 def _model(ref: str):
-    model = _MODELS.get(ref)
-    if model is None:
+    if ref not in _MODELS:
         from railhunt.model.load import load_model
 
         if len(_MODELS) >= 8:
             _MODELS.clear()
-        # the calling process has already refused an edited module
-        model = _MODELS[ref] = load_model(ref, allow_edited=True)
-    return model
+        _MODELS[ref] = load_model(ref, allow_edited=True)  # the calling process has refused an edited module
+    return _MODELS[ref]
 
 
 def _evaluate(task) -> list[tuple]:
@@ -82,10 +80,9 @@ def evaluate(model, params, designs: list[dict], *, options: dict, **run) -> lis
 def _chunk_sizes(n: int, options: dict, cores: int) -> list[int]:
     """The designs per task: the same chunks however the tasks run (serial, process pool, Dask).
 
-    With continuation, one task per core (each task's first design is marched, the others continued),
-    at least 25 designs each so that continuation has neighbours, whole rows of a map. Independent
-    designs: tasks of up to 200 designs (the lockstep march's batch), towards the end a quarter of
-    each core's share of what is left, down to 25, so that the cores finish together.
+    With continuation, one task per core (its first design marched, the others continued), at least
+    25 designs so that continuation has neighbours, whole rows of a map. Independent designs: up to
+    200 (the lockstep batch), at the end a quarter of each core's share of what is left, down to 25.
     """
     row = options.get("row_length")
     if options.get("continuation") or row:
