@@ -152,8 +152,8 @@ def test_the_lockstep_march_equals_each_design_marched_alone(coach17):
     systems = design_systems(coach17, random_designs(coach17, 16, seed=5))
     for system, r in zip(systems, march_many(systems, 1.0, 150.0, tol=1e-6)):
         alone = march(system, 1.0, 150.0, tol=1e-6)
-        # the same steps; the speed to round-off (the compiled and the NumPy assignment may order two
-        # exactly repeated eigenvalues differently)
+        # the same steps and, both running the same matching and bracket code, the same speed (compared to
+        # round-off only in case a BLAS kernel depends on the stacked arrays' alignment)
         assert (r.status, r.solves) == (alone.status, alone.solves)
         assert r.speed == alone.speed or r.speed == pytest.approx(alone.speed, rel=1e-10)
     rows = critical_rows(systems, continuation=False, tol=1e-6)  # the lockstep path of independent designs

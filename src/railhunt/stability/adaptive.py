@@ -58,7 +58,8 @@ import math
 
 import numpy as np
 
-from railhunt.stability.assignment import linear_sum_assignment, resolve_collisions
+from railhunt.stability.assignment import resolve_collisions
+from railhunt.stability.bracket import Bracket, first_roots, hermite_coefficients
 from railhunt.stability.eigvec import eigenvalue_slope, eigenvectors_of
 from railhunt.stability.modes import UNSTABLE_RATE, mode_from_eigenvector
 from railhunt.stability.result import CriticalSpeed, Crossing
@@ -114,16 +115,9 @@ def match(pred: np.ndarray, lam: np.ndarray, tol: np.ndarray | None = None) -> n
     return resolve_collisions(dist, j, tol=tol, points=(pred, lam))
 
 
-def _hermite(ra, rb, sa, sb, h):
-    """Coefficients (c2, c3) of p(x) = ra + sa x + c2 x^2 + c3 x^3 with p(h) = rb, p'(h) = sb."""
-    c2 = (3 * (rb - ra) / h - 2 * sa - sb) / h
-    c3 = (sa + sb - 2 * (rb - ra) / h) / h**2
-    return c2, c3
-
-
 def hermite_max(ra, rb, sa, sb, h) -> float:
     """The largest interior value of the cubic with values ra, rb and slopes sa, sb on [0, h] (or -inf)."""
-    c2, c3 = _hermite(ra, rb, sa, sb, h)
+    c2, c3 = hermite_coefficients(ra, rb, sa, sb, h)
     # p'(x) = sa + 2 c2 x + 3 c3 x^2 = 0, in closed form
     if abs(c3) <= 1e-14 * (abs(c2) + abs(sa) / h) / h:
         roots = (-sa / (2 * c2),) if c2 else ()
@@ -138,13 +132,6 @@ def hermite_max(ra, rb, sa, sb, h) -> float:
         if 0 < x < h:
             best = max(best, ra + sa * x + c2 * x**2 + c3 * x**3)
     return best
-
-
-def _hermite_root(ra, rb, sa, sb, h) -> float:
-    """The first root in (0, h) of that cubic (ra < 0 < rb); the chord's root when the cubic has none."""
-    c2, c3 = _hermite(ra, rb, sa, sb, h)
-    roots = [x.real for x in np.roots([c3, c2, sa, ra]) if abs(x.imag) < 1e-9 * h and 0 < x.real < h]
-    return min(roots) if roots else -ra * h / (rb - ra)
 
 
 def march(system, vmin: float, vmax: float, tol: float = 1e-6, tangency: float = 1e-3, h0: float | None = None):
@@ -218,78 +205,25 @@ def march(system, vmin: float, vmax: float, tol: float = 1e-6, tangency: float =
 
 
 def refine(terms, matrix, lo: float, hi: float, lam_lo, lam_hi, s_lo, s_hi, solves: int, tol: float) -> MarchResult:
-    """The crossing inside the sign-checked bracket [lo, hi] by safeguarded secant steps on eigenvalues only.
+    """The crossing inside the sign-checked bracket [lo, hi]: :class:`railhunt.stability.bracket.Bracket`.
 
-    f(v) is the largest real part among the tracked eigenvalues, those unstable at ``hi`` and any
-    found unstable at an iterate; a neutral mode (Re lambda = 0 at every speed) never decides the
-    sign. At each iterate a tracked eigenvalue is the computed one nearest its chord between the
-    bracket's ends (an assignment only when two tracked ones share a nearest: the two bogies'
-    hunting pairs can lie 0.01 1/s apart). The first iterate is the earliest root of the
-    tracked eigenvalues' cubic Hermite interpolants on the bracket, the next ones secant steps, each
-    replaced by bisection when it would leave the bracket or would not halve it. The mode and slope
-    of the crossing come from inverse iteration at the last iterate; when the last secant step is
-    below tol / 2 it is taken without a further eigensolve: the speed is then the secant's, the
-    eigenvalue is moved to it along its slope, and the eigenvector and the slope are those at the
-    last speed evaluated, within tol / 2 of it (at tol = 0.01 m/s the slope differs from the one at
-    the crossing by ~3e-4 relative).
+    Safeguarded secant steps on eigenvalues only (see that module); the mode and the slope of the
+    crossing come from inverse iteration at the last speed evaluated, and when the final secant step
+    was taken without an eigensolve the eigenvalue is moved to it along its slope (the eigenvector
+    and the slope are then those within tol / 2 of the crossing: at tol = 0.01 m/s the slope differs
+    from the one at the crossing by ~3e-4 relative).
     """
-    track = np.flatnonzero(lam_hi.real > UNSTABLE_RATE)
-    h = hi - lo
-    roots = {int(i): _hermite_root(lam_lo[i].real, lam_hi[i].real, s_lo[i].real, s_hi[i].real, h) for i in track}
-    i = min(roots, key=roots.get)
-    x = roots[i]
-    c2, c3 = _hermite(lam_lo[i].real, lam_hi[i].real, s_lo[i].real, s_hi[i].real, h)
-    fp = s_lo[i].real + 2 * c2 * x + 3 * c3 * x**2  # the slope of that cubic at its root
-    v = lo + x
-    t_lo, t_hi = lam_lo[track], lam_hi[track]  # the tracked eigenvalues at the bracket's ends
-    v_old, f_old, v_next, v_eval = None, 0.0, None, v
-    for _ in range(60):
-        if not lo < v < hi:
-            v = 0.5 * (lo + hi)
-        width = hi - lo
-        lam_v = np.linalg.eigvals(matrix(v))
-        solves += 1
-        chord = t_lo + (v - lo) / (hi - lo) * (t_hi - t_lo)
-        dist = np.abs(lam_v[None, :] - chord[:, None])
-        k = dist.argmin(axis=1)
-        if np.bincount(k, minlength=lam_v.size).max() > 1:  # two tracked take one (bogies' hunting pairs)
-            k = linear_sum_assignment(dist)[1]
-        now = lam_v[k]
-        new = lam_v.real > UNSTABLE_RATE
-        new[np.isin(lam_v, now)] = False
-        if new.any():  # eigenvalues unstable here that no tracked one leads to: tracked from now on
-            now = np.concatenate([now, lam_v[new]])
-            t_lo, t_hi = np.concatenate([t_lo, lam_v[new]]), np.concatenate([t_hi, lam_v[new]])
-        f = now.real.max()
-        if f > 0:
-            hi, t_hi = v, now
-        else:
-            lo, t_lo = v, now
-        if hi - lo <= tol:
-            break
-        if v_old is not None and v != v_old:
-            fp = (f - f_old) / (v - v_old)
-        v_old, f_old = v, f
-        v_new = v - f / fp if fp > 0 and math.isfinite(fp) else 0.5 * (lo + hi)
-        if not lo < v_new < hi or (hi - lo > 0.5 * width and abs(v_new - v) > 0.25 * (hi - lo)):
-            v_new = 0.5 * (lo + hi)
-        if abs(v_new - v) <= 0.5 * tol:  # secant steps converge superlinearly: v_new is well inside tol
-            v_next = v_new
-            break
-        v_eval, v = v, v_new
-    else:
-        v = v_eval  # 60 iterations without convergence (never seen): the last speed evaluated
-    crit = now[int(np.argmax(now.real))]
-    A = matrix(v)
-    k = int(np.argmin(np.abs(lam_v - crit)))
-    if lam_v[k].imag < 0:  # of a complex pair, the one with Im >= 0
-        k = int(np.argmin(np.abs(lam_v - np.conj(lam_v[k]))))
-    x, y = eigenvectors_of(A, lam_v[k])
-    rate = eigenvalue_slope(x, y, state_derivative(terms, v))
-    lam = lam_v[k]
-    if v_next is not None:
-        lam, v = lam + (v_next - v) * rate, v_next
-    return MarchResult("critical", float(v), lam, x, rate.real, solves)
+    (roots,) = first_roots([(lo, hi, lam_lo, lam_hi, s_lo, s_hi)])
+    it = Bracket(0, lo, hi, lam_lo, lam_hi, s_lo, s_hi, solves, roots)
+    while not it.done:
+        it.take(np.linalg.eigvals(matrix(it.speed())), tol)
+    lam = it.critical()
+    x, y = eigenvectors_of(matrix(it.v), lam)
+    rate = eigenvalue_slope(x, y, state_derivative(terms, it.v))
+    v = it.v
+    if it.v_next is not None:
+        lam, v = lam + (it.v_next - v) * rate, it.v_next
+    return MarchResult("critical", float(v), lam, x, rate.real, it.solves)
 
 
 def to_critical(system, r: MarchResult, vmin: float, vmax: float, tol: float) -> CriticalSpeed:

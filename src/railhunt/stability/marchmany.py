@@ -16,12 +16,11 @@ eigenvalues is about a fifth of it).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from railhunt.stability import adaptive as ad
 from railhunt.stability.assignment import resolve_collisions
+from railhunt.stability.bracket import Bracket, first_roots
 from railhunt.stability.eigvec import eigenvalue_slope, eigenvectors_of
 from railhunt.stability.modes import UNSTABLE_RATE
 from railhunt.stability.speedpoly import state_derivative, state_terms
@@ -193,104 +192,6 @@ def _after_step(a, b, h, lam_a, lam_m, s_a, s_b, solves, vmax, tangency):
     return None
 
 
-def _cubic(ra, rb, sa, sb, h):
-    """(c2, c3) of the cubic Hermite interpolant ra + sa x + c2 x^2 + c3 x^3, as the lone march computes them."""
-    c2 = (3 * (rb - ra) / h - 2 * sa - sb) / h
-    c3 = (sa + sb - 2 * (rb - ra) / h) / h**2
-    return c2, c3
-
-
-def _first_roots(jobs) -> list:
-    """Per job, the first root in (0, h) of each tracked eigenvalue's cubic (the chord's root when none).
-
-    The cubics' roots are the eigenvalues of the companion matrices :func:`numpy.roots` builds, all of
-    them in one call; a cubic of lower degree (or with a root at 0) goes to ``numpy.roots`` itself.
-    """
-    items, coefs, counts = [], [], []
-    for lo, hi, lam_lo, lam_hi, s_lo, s_hi in jobs:
-        h = hi - lo
-        track = np.flatnonzero(lam_hi.real > UNSTABLE_RATE)
-        counts.append(track.size)
-        for i in track:
-            ra, rb, sa, sb = lam_lo[i].real, lam_hi[i].real, s_lo[i].real, s_hi[i].real
-            c2, c3 = _cubic(ra, rb, sa, sb, h)
-            items.append((int(i), ra, rb, h))
-            coefs.append((c3, c2, sa, ra))
-    P = np.array(coefs, dtype=float).reshape(-1, 4)
-    cubic = (P[:, 0] != 0) & (P[:, 3] != 0) & np.isfinite(P).all(axis=1)
-    C = np.zeros((int(cubic.sum()), 3, 3))
-    C[:, 1, 0] = C[:, 2, 1] = 1.0
-    C[:, 0, :] = -P[cubic, 1:] / P[cubic, :1]
-    found = iter(np.linalg.eigvals(C) if len(C) else ())
-    out, k = [], 0
-    for count in counts:
-        roots = {}
-        for _ in range(count):
-            i, ra, rb, h = items[k]
-            z = next(found) if cubic[k] else np.roots(P[k])
-            inside = [x.real for x in z if abs(x.imag) < 1e-9 * h and 0 < x.real < h]
-            roots[i] = min(inside) if inside else -ra * h / (rb - ra)
-            k += 1
-        out.append(roots)
-    return out
-
-
-class _Bracket:
-    """One design's secant iteration of :func:`railhunt.stability.adaptive.refine`, one eigensolve at a time."""
-
-    def __init__(self, design, lo, hi, lam_lo, lam_hi, s_lo, s_hi, solves, roots):
-        i = min(roots, key=roots.get)
-        x = roots[i]
-        c2, c3 = _cubic(lam_lo[i].real, lam_hi[i].real, s_lo[i].real, s_hi[i].real, hi - lo)
-        self.fp = s_lo[i].real + 2 * c2 * x + 3 * c3 * x**2  # the slope of that cubic at its root
-        self.design, self.lo, self.hi, self.v, self.solves = design, lo, hi, lo + x, solves
-        track = np.array(sorted(roots), dtype=int)
-        self.t_lo, self.t_hi = lam_lo[track], lam_hi[track]
-        self.v_old, self.f_old, self.v_next, self.count, self.done = None, 0.0, None, 0, False
-
-    def speed(self) -> float:
-        """The next iterate (bisection when the last one left the bracket)."""
-        if not self.lo < self.v < self.hi:
-            self.v = 0.5 * (self.lo + self.hi)
-        self.width = self.hi - self.lo
-        return self.v
-
-    def take(self, lam_v: np.ndarray, tol: float) -> None:
-        """One iteration with the eigenvalues at :meth:`speed`: the bracket, the next iterate, or done."""
-        v, lo, hi = self.v, self.lo, self.hi
-        self.solves += 1
-        self.count += 1
-        chord = self.t_lo + (v - lo) / (hi - lo) * (self.t_hi - self.t_lo)
-        now = lam_v[np.abs(lam_v[None, :] - chord[:, None]).argmin(axis=1)]
-        new = lam_v.real > UNSTABLE_RATE
-        new[np.isin(lam_v, now)] = False
-        if new.any():  # eigenvalues unstable here that no tracked one leads to: tracked from now on
-            now = np.concatenate([now, lam_v[new]])
-            self.t_lo, self.t_hi = np.concatenate([self.t_lo, lam_v[new]]), np.concatenate([self.t_hi, lam_v[new]])
-        self.now, self.lam_v = now, lam_v
-        f = now.real.max()
-        if f > 0:
-            hi, self.t_hi = v, now
-        else:
-            lo, self.t_lo = v, now
-        self.lo, self.hi = lo, hi
-        if hi - lo <= tol:
-            self.done = True
-            return
-        fp = self.fp
-        if self.v_old is not None and v != self.v_old:
-            fp = self.fp = (f - self.f_old) / (v - self.v_old)
-        self.v_old, self.f_old = v, f
-        v_new = v - f / fp if fp > 0 and math.isfinite(fp) else 0.5 * (lo + hi)
-        if not lo < v_new < hi or (hi - lo > 0.5 * self.width and abs(v_new - v) > 0.25 * (hi - lo)):
-            v_new = 0.5 * (lo + hi)
-        if abs(v_new - v) <= 0.5 * tol:  # secant steps converge superlinearly: v_new is well inside tol
-            self.v_next, self.done = v_new, True
-            return
-        self.v = v_new
-        self.done = self.count >= 60
-
-
 def _refine_many(stack, terms, brackets, tol: float) -> list:
     """:func:`railhunt.stability.adaptive.refine` of each bracket, the eigensolves of one iteration in one call.
 
@@ -300,8 +201,8 @@ def _refine_many(stack, terms, brackets, tol: float) -> list:
     """
     if not brackets:
         return []
-    roots = _first_roots([b[1:7] for b in brackets])
-    its = [_Bracket(*b, r) for b, r in zip(brackets, roots)]
+    roots = first_roots([b[1:7] for b in brackets])
+    its = [Bracket(*b, r) for b, r in zip(brackets, roots)]
     live = its
     while live:
         v = np.array([it.speed() for it in live])
@@ -309,16 +210,8 @@ def _refine_many(stack, terms, brackets, tol: float) -> list:
         for it, lam_v in zip(live, lams):
             it.take(lam_v, tol)
         live = [it for it in live if not it.done]
-    ks = []
-    for it in its:
-        lam_v = it.lam_v
-        crit = it.now[int(np.argmax(it.now.real))]
-        k = int(np.argmin(np.abs(lam_v - crit)))
-        if lam_v[k].imag < 0:  # of a complex pair, the one with Im >= 0
-            k = int(np.argmin(np.abs(lam_v - np.conj(lam_v[k]))))
-        ks.append(k)
     A = stack.at(np.array([it.design for it in its]), np.array([it.v for it in its]))
-    lam = np.array([it.lam_v[k] for it, k in zip(its, ks)])
+    lam = np.array([it.critical() for it in its])
     vecs = _eigenvectors(A, lam)
     out = []
     for it, lam_k, (x, y) in zip(its, lam, vecs):
