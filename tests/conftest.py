@@ -42,3 +42,20 @@ def wheelset():
     import railhunt
 
     return railhunt.load_model("wheelset")
+
+
+STIFF_AND_DAMP = ("kcx", "kcy", "kcz", "kox", "koy", "koz", "rho_cx", "rho_cy", "rho_cz", "rho_ox")
+
+
+def random_designs(coach17, n: int, seed: int) -> list:
+    """Stiffnesses and dampings of Table 1 times 3**U(-1, 1), conicity U(0.05, 0.4): n parameter sets."""
+    import numpy as np
+
+    base = coach17.parameters()
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        d = {k: base[k] * 3.0 ** rng.uniform(-1, 1) for k in STIFF_AND_DAMP}
+        d["gamma"] = rng.uniform(0.05, 0.4)
+        out.append(base.updated(d, "test"))
+    return out

@@ -6,25 +6,15 @@ import numpy as np
 import pytest
 
 import railhunt
+from railhunt.model.load import available_models
 from railhunt.stability.adaptive import march
 from railhunt.stability.speedpoly import state_matrix, state_terms
-
-MODELS = (
-    "bogie",
-    "bogie_kalker",
-    "car14",
-    "coach17",
-    "coach17_gravity",
-    "coach17_maxwell",
-    "wheelset",
-    "wheelset_gyro",
-)
 
 
 @pytest.fixture(scope="module")
 def exact_results():
     out = {}
-    for name in MODELS:
+    for name in available_models():  # every shipped model (coach17_yawdamper has coach17's numbers)
         system = railhunt.load_model(name).system()
         out[name] = (system, railhunt.critical_speed(system, "exact"))
     return out

@@ -4,24 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import random_designs
 
 from railhunt.stability.adaptive import march
 from railhunt.stability.marchmany import march_many
 from railhunt.studies.batch import design_systems
 from railhunt.studies.study import _chunk_sizes
-
-STIFF_AND_DAMP = ("kcx", "kcy", "kcz", "kox", "koy", "koz", "rho_cx", "rho_cy", "rho_cz", "rho_ox")
-
-
-def designs(coach17, n: int, seed: int) -> list:
-    base = coach17.parameters()
-    rng = np.random.default_rng(seed)
-    out = []
-    for _ in range(n):
-        d = {k: base[k] * 3.0 ** rng.uniform(-1, 1) for k in STIFF_AND_DAMP}
-        d["gamma"] = rng.uniform(0.05, 0.4)
-        out.append(base.updated(d, "test"))
-    return out
 
 
 @pytest.mark.parametrize("tol", [0.01, 1e-6])
@@ -29,7 +17,7 @@ def test_lockstep_refinement_is_the_lone_march_bit_for_bit(coach17, tol):
     """Refined together, each design gets the speed, eigenvalue, eigenvector, slope and solves of its own march."""
     import scipy.optimize  # noqa: F401  (both then pair exactly repeated eigenvalues with the same solver)
 
-    systems = design_systems(coach17, designs(coach17, 24, seed=11))
+    systems = design_systems(coach17, random_designs(coach17, 24, seed=11))
     got = march_many(systems, 1.0, 150.0, tol=tol)
     critical = 0
     for system, r in zip(systems, got):
@@ -44,7 +32,7 @@ def test_lockstep_refinement_is_the_lone_march_bit_for_bit(coach17, tol):
 
 
 def test_a_design_alone_in_its_batch_is_marched_as_in_a_crowd(coach17):
-    systems = design_systems(coach17, designs(coach17, 6, seed=3))
+    systems = design_systems(coach17, random_designs(coach17, 6, seed=3))
     crowd = march_many(systems, 1.0, 150.0, tol=1e-4)
     for k, system in enumerate(systems):
         (one,) = march_many([system], 1.0, 150.0, tol=1e-4)
