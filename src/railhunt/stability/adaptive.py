@@ -110,8 +110,8 @@ def match(pred: np.ndarray, lam: np.ndarray, tol: np.ndarray | None = None) -> n
     share of ``tol`` (:func:`railhunt.stability.assignment.resolve_collisions`)."""
     dist = np.abs(lam[None, :] - pred[:, None])
     j = dist.argmin(axis=1)
-    if np.bincount(j, minlength=lam.size).max() == 1:
-        return j
+    if np.bincount(j, minlength=lam.size).max() == 1 or not np.isfinite(pred).all():
+        return j  # distinct; or a prediction is infinite (a defective eigenvalue's slope): the step fails anyway
     return resolve_collisions(dist, j, tol=tol, points=(pred, lam))
 
 

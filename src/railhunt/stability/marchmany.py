@@ -173,7 +173,7 @@ def _matched(pred: np.ndarray, lam: np.ndarray, tol: np.ndarray) -> np.ndarray:
     # repeated eigenvalues (symmetric axles): the certified sorted pairing; its fallback, as the march alone
     # (SciPy's assignment if loaded, else NumPy's), was needed by 0.055 collisions per random coach17 design
     for k in clash:
-        if np.isfinite(lam[k]).all():
+        if np.isfinite(lam[k]).all() and np.isfinite(pred[k]).all():
             j[k] = resolve_collisions(dist[k], j[k], tol=tol[k], points=(pred[k], lam[k]))
         else:
             j[k] = np.arange(j.shape[1])
