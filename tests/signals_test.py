@@ -11,8 +11,9 @@ import time
 import psutil
 import pytest
 
-# exact searches without continuation: long enough (tens of seconds) for a signal to land mid-study
-STUDY = ["study", "kox", "--range", "100kN/m", "900kN/m", "400", "--method", "exact", "--no-continuation"]
+# exact searches without continuation: long enough (about half a minute at 15 ms each on 2 cores) for a
+# signal to land mid-study
+STUDY = ["study", "kox", "--range", "100kN/m", "900kN/m", "4000", "--method", "exact", "--no-continuation"]
 
 
 def _wait_for_children(proc: psutil.Process, n: int, settle: float, timeout: float = 90.0) -> list[psutil.Process]:
