@@ -21,7 +21,7 @@ import numpy as np
 from railhunt.stability import adaptive as ad
 from railhunt.stability.assignment import resolve_collisions
 from railhunt.stability.bracket import Bracket, first_roots
-from railhunt.stability.eigvec import eigenvalue_slope, eigenvectors_of
+from railhunt.stability.eigvec import eigenvalue_slope, eigenvectors_of_many
 from railhunt.stability.modes import UNSTABLE_RATE
 from railhunt.stability.speedpoly import state_derivative, state_terms
 
@@ -212,7 +212,7 @@ def _refine_many(stack, terms, brackets, tol: float) -> list:
         live = [it for it in live if not it.done]
     A = stack.at(np.array([it.design for it in its]), np.array([it.v for it in its]))
     lam = np.array([it.critical() for it in its])
-    vecs = _eigenvectors(A, lam)
+    vecs = eigenvectors_of_many(A, lam)
     out = []
     for it, lam_k, (x, y) in zip(its, lam, vecs):
         rate = eigenvalue_slope(x, y, state_derivative(terms[it.design], it.v))
@@ -221,16 +221,3 @@ def _refine_many(stack, terms, brackets, tol: float) -> list:
             lam_k, v = lam_k + (it.v_next - v) * rate, it.v_next
         out.append(ad.MarchResult("critical", float(v), lam_k, x, rate.real, it.solves))
     return out
-
-
-def _eigenvectors(A: np.ndarray, lam: np.ndarray) -> list:
-    """:func:`railhunt.stability.eigvec.eigenvectors_of` of each (A[k], lam[k]), the solves batched."""
-    n = A.shape[-1]
-    S = A - lam[:, None, None] * np.eye(n)
-    start = np.broadcast_to(np.linspace(1.0, 2.0, n)[:, None], (len(A), n, 1))
-    try:
-        X = np.linalg.solve(S, start)[..., 0]
-        Y = np.linalg.solve(np.conj(S).transpose(0, 2, 1), start)[..., 0]
-    except np.linalg.LinAlgError:  # an exactly singular one: each alone (which shifts it)
-        return [eigenvectors_of(a, z) for a, z in zip(A, lam)]
-    return [(x / np.linalg.norm(x), y / np.linalg.norm(y)) for x, y in zip(X, Y)]
