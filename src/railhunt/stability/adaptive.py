@@ -60,7 +60,7 @@ import numpy as np
 
 from railhunt.stability.assignment import resolve_collisions
 from railhunt.stability.bracket import Bracket, first_roots, hermite_coefficients
-from railhunt.stability.eigvec import eigenvalue_slope, eigenvectors_of
+from railhunt.stability.eigvec import eigenvectors_of
 from railhunt.stability.modes import UNSTABLE_RATE, mode_from_eigenvector
 from railhunt.stability.result import CriticalSpeed, Crossing
 from railhunt.stability.speedpoly import state_derivative, state_terms
@@ -217,13 +217,9 @@ def refine(terms, matrix, lo: float, hi: float, lam_lo, lam_hi, s_lo, s_hi, solv
     it = Bracket(0, lo, hi, lam_lo, lam_hi, s_lo, s_hi, solves, roots)
     while not it.done:
         it.take(np.linalg.eigvals(matrix(it.speed())), tol)
-    lam = it.critical()
-    x, y = eigenvectors_of(matrix(it.v), lam)
-    rate = eigenvalue_slope(x, y, state_derivative(terms, it.v))
-    v = it.v
-    if it.v_next is not None:
-        lam, v = lam + (it.v_next - v) * rate, it.v_next
-    return MarchResult("critical", float(v), lam, x, rate.real, it.solves)
+    x, y = eigenvectors_of(matrix(it.v), it.critical())
+    v, lam, slope = it.finish(x, y, state_derivative(terms, it.v))
+    return MarchResult("critical", v, lam, x, slope, it.solves)
 
 
 def to_critical(system, r: MarchResult, vmin: float, vmax: float, tol: float) -> CriticalSpeed:

@@ -23,6 +23,7 @@ import math
 import numpy as np
 
 from railhunt.stability.assignment import linear_sum_assignment
+from railhunt.stability.eigvec import eigenvalue_slope
 from railhunt.stability.modes import UNSTABLE_RATE
 
 __all__ = ["Bracket", "first_roots", "hermite_coefficients"]
@@ -107,7 +108,8 @@ class Bracket:
 
     Drive it with ``while not b.done: b.take(eigvals(A(b.speed())), tol)``; then ``b.v`` is the last
     speed evaluated, ``b.v_next`` the final secant step when it was taken without an eigensolve (else
-    None), :meth:`critical` the crossing eigenvalue at ``b.v`` and ``b.solves`` the eigensolves.
+    None), :meth:`critical` the crossing eigenvalue at ``b.v``, :meth:`finish` the crossing from its
+    eigenvectors, and ``b.solves`` the eigensolves.
     """
 
     def __init__(self, design, lo, hi, lam_lo, lam_hi, s_lo, s_hi, solves, roots):
@@ -196,3 +198,25 @@ class Bracket:
         if lam_v[k].imag < 0:  # of a complex pair, the one with Im >= 0
             k = int(np.argmin(np.abs(lam_v - np.conj(lam_v[k]))))
         return lam_v[k]
+
+    def finish(self, x: np.ndarray, y: np.ndarray, dA: np.ndarray) -> tuple[float, complex, float]:
+        """The crossing from the eigenvectors of :meth:`critical` at ``v``: speed, eigenvalue, slope.
+
+        Parameters
+        ----------
+        x, y : numpy.ndarray
+            Right and left eigenvectors of :meth:`critical` at the last speed evaluated.
+        dA : numpy.ndarray
+            dA/dv there.
+
+        Returns
+        -------
+        tuple
+            The speed (``v_next`` when the last secant step was taken without an eigensolve, else ``v``),
+            the eigenvalue moved to it along its slope, and the slope's real part (at ``v``).
+        """
+        rate = eigenvalue_slope(x, y, dA)
+        lam = self.critical()
+        if self.v_next is None:
+            return float(self.v), lam, rate.real
+        return float(self.v_next), lam + (self.v_next - self.v) * rate, rate.real

@@ -21,7 +21,7 @@ import numpy as np
 from railhunt.stability import adaptive as ad
 from railhunt.stability.assignment import resolve_collisions
 from railhunt.stability.bracket import Bracket, first_roots
-from railhunt.stability.eigvec import eigenvalue_slope, eigenvectors_of_many
+from railhunt.stability.eigvec import eigenvectors_of_many
 from railhunt.stability.modes import UNSTABLE_RATE
 from railhunt.stability.speedpoly import state_derivative, state_terms
 
@@ -171,7 +171,7 @@ def _matched(pred: np.ndarray, lam: np.ndarray, tol: np.ndarray) -> np.ndarray:
     js = np.sort(j, axis=1)
     clash = np.flatnonzero((js[:, 1:] == js[:, :-1]).any(axis=1))
     # repeated eigenvalues (symmetric axles): the certified sorted pairing; its fallback, as the march alone
-    # (SciPy's assignment if loaded, else NumPy's), was needed by 0.055 collisions per random coach17 design
+    # (SciPy's assignment if loaded, else NumPy's), was needed by 0.07 collisions per random coach17 design
     for k in clash:
         if np.isfinite(lam[k]).all() and np.isfinite(pred[k]).all():
             j[k] = resolve_collisions(dist[k], j[k], tol=tol[k], points=(pred[k], lam[k]))
@@ -214,10 +214,7 @@ def _refine_many(stack, terms, brackets, tol: float) -> list:
     lam = np.array([it.critical() for it in its])
     vecs = eigenvectors_of_many(A, lam)
     out = []
-    for it, lam_k, (x, y) in zip(its, lam, vecs):
-        rate = eigenvalue_slope(x, y, state_derivative(terms[it.design], it.v))
-        v = it.v
-        if it.v_next is not None:
-            lam_k, v = lam_k + (it.v_next - v) * rate, it.v_next
-        out.append(ad.MarchResult("critical", float(v), lam_k, x, rate.real, it.solves))
+    for it, (x, y) in zip(its, vecs):
+        v, lam_k, slope = it.finish(x, y, state_derivative(terms[it.design], it.v))
+        out.append(ad.MarchResult("critical", v, lam_k, x, slope, it.solves))
     return out
