@@ -73,17 +73,22 @@ def _amplitudes(text: str):
 
 
 def _add_pair(p, *, wheel_required: bool) -> None:
+    from railhunt.commands.contact_file import GivenOption  # records what was given: a table refuses these
+
     g = p.add_argument_group("wheel/rail pair")
-    g.add_argument("--wheel", required=wheel_required, help="wheel profile: S1002 or a CSV file (y,z in m)")
-    g.add_argument("--rail", default="60E1", help="rail profile: 60E1 or a CSV file (y,z in m); default 60E1")
-    g.add_argument("--inclination", default="1/40", help="rail inclination, e.g. 1/40, 1/20, 0 (default 1/40)")
-    g.add_argument("--gauge", type=length, default=1.435, help="track gauge, m or with unit (default 1.435m)")
-    g.add_argument("--flange-back", type=length, default=1.360, help="flange-back spacing (default 1.360m)")
-    g.add_argument("--radius", type=length, default=0.46, help="nominal rolling radius (default 0.46m)")
-    g.add_argument("--mirror-wheel", action="store_true", help="mirror a measured wheel profile (negate its y)")
-    g.add_argument("--mirror-rail", action="store_true", help="mirror a measured rail profile (negate its y)")
-    g.add_argument("--y-max", type=length, default=0.010, help="table range +-y_max (default 10mm)")
-    g.add_argument("--step", dest="table_step", type=length, default=1e-4, help="table step in y (default 0.1mm)")
+    a = {"action": GivenOption}
+    flag = {"action": GivenOption, "nargs": 0, "default": False}
+    g.add_argument("--wheel", required=wheel_required, **a, help="wheel profile: S1002 or a CSV file (y,z in m)")
+    g.add_argument("--rail", default="60E1", **a, help="rail profile: 60E1 or a CSV file (y,z in m); default 60E1")
+    g.add_argument("--inclination", default="1/40", **a, help="rail inclination, e.g. 1/40, 1/20, 0 (default 1/40)")
+    g.add_argument("--gauge", type=length, default=1.435, **a, help="track gauge, m or with unit (default 1.435m)")
+    g.add_argument("--flange-back", type=length, default=1.360, **a, help="flange-back spacing (default 1.360m)")
+    g.add_argument("--radius", type=length, default=0.46, **a, help="nominal rolling radius (default 0.46m)")
+    g.add_argument("--mirror-wheel", **flag, help="mirror a measured wheel profile (negate its y)")
+    g.add_argument("--mirror-rail", **flag, help="mirror a measured rail profile (negate its y)")
+    g.add_argument("--y-max", type=length, default=0.010, **a, help="table range +-y_max (default 10mm)")
+    g.add_argument("--step", dest="table_step", type=length, default=1e-4, **a, help="table step in y (0.1mm)")
+    p.set_defaults(given_options=())
 
 
 def _table(args, wheel: str, rail: str, radius: float):
@@ -102,15 +107,24 @@ def _table(args, wheel: str, rail: str, radius: float):
 
 
 def _cmd_contact(args) -> int:
-    """rigid wheel-rail contact geometry against lateral displacement"""
+    """rigid wheel-rail contact geometry against lateral displacement, from profiles or a contact table"""
     import numpy as np
 
+    from railhunt.commands.contact_file import contact_summary, print_summary, run_table
     from railhunt.contact.geometry import FIELDS
     from railhunt.contact.tablefile import table_columns
     from railhunt.contact.track import make_track
 
     if not (math.isfinite(args.wheel_load) and args.wheel_load > 0):
         raise RailhuntError(f"--wheel-load: must be a positive force, got {args.wheel_load:g} N")
+    if args.contact_table:
+        return run_table(args)
+    if not args.wheel:
+        raise RailhuntError("contact: give --wheel WHEEL (S1002 or a CSV file) or --contact-table FILE.csv")
+    for name, value in (("--half-gauge", args.half_gauge), ("--shear-modulus", args.shear_modulus)):
+        if value is not None:
+            raise RailhuntError(f"{name}: needs --contact-table FILE.csv (profiles give their own contact positions "
+                                "and ellipse)")  # fmt: skip
     table = _table(args, args.wheel, args.rail, args.radius)
     data = table.to_dict()
     if args.out:
@@ -140,6 +154,8 @@ def _cmd_contact(args) -> int:
         f"flange-back {args.flange_back:g} m, r0 {args.radius:g} m; y step {info['step'] * 1e3:g} mm"
     )
     print(f"contact points at y = 0: {table.e0 * 2:.4f} m apart (e0 = {table.e0:.4f} m)")
+    print_summary(contact_summary(table.y, table.rolling_radius_left, table.rolling_radius_right,
+                                  table.contact_angle_left, table.contact_angle_right, table.roll))  # fmt: skip
     print(f"{'y (mm)':>7} {'dr (mm)':>9} {'delta_l':>8} {'delta_r':>8} {'roll':>9} {'lift':>8}  (deg, mrad, mm)")
     for y in np.arange(-int(args.y_max * 1e3), int(args.y_max * 1e3) + 1):
         v = table.at(y * 1e-3)
@@ -163,6 +179,10 @@ def _cmd_conicity(args) -> int:
                                   ("--contact-table", args.contact_table)) if v]  # fmt: skip
     if len(given) > 1:
         raise RailhuntError(f"{given[1]}: give one of --delta-r FILE.csv, --wheel/--rail, --contact-table FILE.csv")
+    if args.delta_r or args.contact_table:
+        from railhunt.commands.contact_file import refuse_profile_options
+
+        refuse_profile_options(args, "--delta-r" if args.delta_r else "--contact-table")
     if args.delta_r:
         source, label = read_delta_r(args.delta_r), f"Delta r table {args.delta_r}"
     elif args.contact_table:
@@ -287,17 +307,38 @@ def _cmd_quasilinear(args) -> int:
 
 
 def _contact_command_options(p) -> None:
-    _add_pair(p, wheel_required=True)
+    _add_pair(p, wheel_required=False)
+    t = p.add_argument_group("a contact table instead of the profiles")
+    t.add_argument(
+        "--contact-table",
+        metavar="FILE.csv",
+        help="read a contact table (y,r_left,r_right,delta_left,delta_right[,e_*,roll,a_*,...], the format of "
+        "contact_table.csv) instead of --wheel/--rail: complete, summarise and with --out write it back",
+    )
+    t.add_argument(
+        "--half-gauge",
+        type=length,
+        default=None,
+        help="with --contact-table: the contact positions e_left = e_right where the table has none, e.g. 0.75m",
+    )
+    t.add_argument(
+        "--shear-modulus",
+        type=quantity("Pa", "shear-modulus"),
+        default=None,
+        help="G with --contact-table: the centred creep coefficients G a b c11, G a b c22, G (ab)^1.5 c23",
+    )
     p.add_argument(
         "--wheel-load",
         type=quantity("N", "wheel-load"),
         default=51250.0,
-        help="static wheel load Q of the ellipse columns of contact_table.csv, n = Q / cos(delta) (51.25kN)",
+        help="static wheel load Q of the ellipse columns of contact_table.csv, n = Q / cos(delta) (51.25kN; "
+        "with --contact-table: where the table has the ellipse but no n_left, n_right)",
     )
     p.add_argument(
         "--out",
         metavar="DIR",
-        help="write contact.csv, contact_table.csv (--contact-table format), contact.json and figures into DIR",
+        help="write contact.csv, contact_table.csv (--contact-table format), contact.json and figures into DIR "
+        "(with --contact-table: contact_table.csv, contact.json and the contact figure)",
     )
 
 

@@ -44,7 +44,7 @@ from railhunt.contact.pointwise import PointCreep, point_creep, point_creep_from
 from railhunt.errors import RailhuntError
 from railhunt.model.files import read_text
 
-__all__ = ["REQUIRED", "OPTIONAL", "ContactTableFile", "read_contact_table", "table_columns"]
+__all__ = ["REQUIRED", "OPTIONAL", "ContactTableFile", "read_contact_table", "table_columns", "file_columns"]
 
 #: Columns every table has.
 REQUIRED = ("y", "r_left", "r_right", "delta_left", "delta_right")
@@ -151,6 +151,16 @@ class ContactTableFile:
     def roll(self) -> np.ndarray:
         return self.columns["roll"]
 
+    @property
+    def delta_r(self) -> np.ndarray:
+        """Rolling radius difference r_left - r_right, m."""
+        return self.columns["r_left"] - self.columns["r_right"]
+
+    @property
+    def two_point_contact(self) -> tuple:
+        """Intervals of two-point contact: none known (a table holds one contact point per wheel and row)."""
+        return ()
+
     def to_dict(self) -> dict:
         """Name, range, rows and where each column came from."""
         return {
@@ -240,7 +250,12 @@ def _parse(path: Path) -> tuple[list[str], np.ndarray]:
 
 
 def read_contact_table(
-    path, *, half_gauge: float, shear_modulus: float | None = None, wheel_load: float | None = None
+    path,
+    *,
+    half_gauge: float | None,
+    shear_modulus: float | None = None,
+    wheel_load: float | None = None,
+    sources: dict | None = None,
 ) -> ContactTableFile:
     """Read, check and complete a contact table (the columns of the module docstring).
 
@@ -248,13 +263,19 @@ def read_contact_table(
     ----------
     path : str or pathlib.Path
         The CSV file, first line the header.
-    half_gauge : float
-        The model's half gauge, m: the contact positions where the file has no ``e_left``, ``e_right``.
+    half_gauge : float or None
+        The model's half gauge, m: the contact positions where the file has no ``e_left``, ``e_right``
+        (None: such a file is refused).
     shear_modulus : float, optional
-        G, Pa: with the ellipse and Kalker's columns, the creep coefficients of each point.
+        G, Pa: with the ellipse and Kalker's columns, the creep coefficients of each point (a file without
+        those columns is refused).
     wheel_load : float, optional
         The model's static wheel load Q, N: the ellipse's normal force Q / cos(delta) where the file has no
         ``n_left``, ``n_right``.
+    sources : dict, optional
+        What the provenance calls the origin of ``half_gauge`` (default ``"model"``) and of ``wheel_load``
+        (default ``"the model's static wheel load"``), by those two keys: ``railhunt contact``, which has
+        no model, names its options.
 
     Returns
     -------
@@ -265,7 +286,8 @@ def read_contact_table(
     RailhuntError
         One line naming the file, column and row: a value that is not a finite number, ``y`` not
         increasing, an angle above 1.6 rad (degrees?), a radius or contact position not positive, a
-        range that does not contain y = 0, or ellipse and Kalker's columns given in part.
+        range that does not contain y = 0, ellipse and Kalker's columns given in part, no contact positions
+        and no ``half_gauge``, or a shear modulus without the ellipse's columns.
     """
     path = Path(path)
     header, data = _parse(path)
@@ -290,10 +312,16 @@ def read_contact_table(
             unit = {"n": " (N)", "a": " (m)", "b": " (m)", "r": " (m)", "e": " (m)"}.get(name.split("_")[0], "")
             raise RailhuntError(f"{path}: column {name}, row {row(k)}: {cols[name][k]:g} must be positive{unit}")
     provenance = {name: "file" for name in header}
-    for side in ("left", "right"):
-        if f"e_{side}" not in cols:
-            cols[f"e_{side}"] = np.full_like(cols["y"], float(half_gauge))
-            provenance[f"e_{side}"] = "model"
+    sources = {k: v for k, v in (sources or {}).items() if v is not None}
+    lacking = [f"e_{side}" for side in ("left", "right") if f"e_{side}" not in cols]
+    if lacking and half_gauge is None:
+        raise RailhuntError(
+            f"{path}: the header has no {', '.join(lacking)} (the contact positions) and no half gauge is given to "
+            "complete it (--half-gauge E, e.g. 0.75m)"
+        )
+    for name in lacking:
+        cols[name] = np.full_like(cols["y"], float(half_gauge))
+        provenance[name] = sources.get("half_gauge", "model")
     if "roll" not in cols:
         cols["roll"] = (cols["r_left"] - cols["r_right"]) / (cols["e_left"] + cols["e_right"])
         provenance["roll"] = "computed: (r_left - r_right) / (e_left + e_right)"
@@ -305,6 +333,8 @@ def read_contact_table(
         raise RailhuntError(f"{path}: the ellipse and Kalker's columns come together; the header lacks {lacking}")
     if shear_modulus is not None and not (shear_modulus > 0 and math.isfinite(shear_modulus)):
         raise RailhuntError(f"--shear-modulus: must be a positive number of Pa, got {shear_modulus!r}")
+    if shear_modulus is not None and not given:
+        raise RailhuntError("--shear-modulus: the contact table has no ellipse and Kalker's columns (a_*, c11_*, ...)")
     if given and ("n_left" in cols) != ("n_right" in cols):
         raise RailhuntError(
             f"{path}: the normal forces come together; the header lacks n_{'right' if 'n_left' in cols else 'left'}"
@@ -312,7 +342,9 @@ def read_contact_table(
     if given and "n_left" not in cols and wheel_load is not None:
         for side in ("left", "right"):
             cols[f"n_{side}"] = float(wheel_load) / np.cos(cols[f"delta_{side}"])
-            provenance[f"n_{side}"] = "computed: Q / cos(delta), the model's static wheel load"
+            provenance[f"n_{side}"] = "computed: Q / cos(delta), " + sources.get(
+                "wheel_load", "the model's static wheel load"
+            )
     if given and shear_modulus is not None:
         G, y = float(shear_modulus), cols["y"]
         f = {}
@@ -341,6 +373,24 @@ def read_contact_table(
         coefficients=coefficients,
         shear_modulus=None if shear_modulus is None else float(shear_modulus),
     )
+
+
+def file_columns(table: ContactTableFile) -> tuple[list[str], list[np.ndarray]]:
+    """The columns of a table read from a file, given or completed, in the file format's order (to write back).
+
+    Parameters
+    ----------
+    table : ContactTableFile
+        A table of :func:`read_contact_table`.
+
+    Returns
+    -------
+    names, values : list of str, list of numpy.ndarray
+        :data:`REQUIRED`, then the :data:`OPTIONAL` columns the table has (the contact positions and the
+        roll always: completed where the file lacks them), with their arrays (SI).
+    """
+    names = [name for name in (*REQUIRED, *OPTIONAL) if name in table.columns]
+    return names, [np.asarray(table.columns[name], dtype=float) for name in names]
 
 
 def table_columns(table, wheel_load: float = 51250.0) -> tuple[list[str], list[np.ndarray]]:

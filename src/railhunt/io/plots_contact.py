@@ -42,8 +42,9 @@ def plot_contact(table, stem: Path, title: str = "") -> list[Path]:
 
     Parameters
     ----------
-    table : ContactTable
-        Contact geometry against lateral displacement (SI; drawn in mm, deg and mrad).
+    table : ContactTable or ContactTableFile
+        Contact geometry against lateral displacement (SI; drawn in mm, deg and mrad); a table file has no
+        gauge, so its contact positions are drawn from the wheelset centre.
     stem, title
         As for :func:`railhunt.io.figures.finish`.
 
@@ -60,9 +61,14 @@ def plot_contact(table, stem: Path, title: str = "") -> list[Path]:
     axes[0, 1].plot(y, np.degrees(table.contact_angle_right), label="right")
     axes[0, 1].set_ylabel("contact angle (deg)")
     axes[0, 1].legend(fontsize=8)
-    axes[1, 0].plot(y, (table.contact_y_left - table.info.get("gauge", 0) / 2) * 1e3, ".", ms=2, label="left")
-    axes[1, 0].plot(y, (-table.contact_y_right - table.info.get("gauge", 0) / 2) * 1e3, ".", ms=2, label="right")
-    axes[1, 0].set_ylabel("contact on rail from gauge line (mm, outward)")
+    if "gauge" in table.info:
+        axes[1, 0].plot(y, (table.contact_y_left - table.info["gauge"] / 2) * 1e3, ".", ms=2, label="left")
+        axes[1, 0].plot(y, (-table.contact_y_right - table.info["gauge"] / 2) * 1e3, ".", ms=2, label="right")
+        axes[1, 0].set_ylabel("contact on rail from gauge line (mm, outward)")
+    else:  # a table file: no gauge, the contact positions e_left, e_right from the wheelset centre
+        axes[1, 0].plot(y, table.contact_y_left * 1e3 - y, ".", ms=2, label="left")
+        axes[1, 0].plot(y, y - table.contact_y_right * 1e3, ".", ms=2, label="right")
+        axes[1, 0].set_ylabel("contact from the wheelset centre (mm, outward)")
     axes[1, 0].legend(fontsize=8)
     axes[1, 1].plot(y, table.roll * 1e3, "k")
     axes[1, 1].set_ylabel("roll (mrad)")
