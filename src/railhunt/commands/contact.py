@@ -7,7 +7,12 @@ from typing import TYPE_CHECKING
 
 from railhunt.commands.command import Command
 from railhunt.commands.common import files_in, print_json, print_written, quantity, speed
-from railhunt.commands.contact_options import add_contact_options, contact_from_args, profile_from_option
+from railhunt.commands.contact_options import (
+    add_contact_options,
+    apply_contact,
+    contact_from_args,
+    profile_from_option,
+)
 from railhunt.errors import RailhuntError
 
 if TYPE_CHECKING:
@@ -126,7 +131,12 @@ def _cmd_contact(args) -> int:
             raise RailhuntError(f"{name}: needs --contact-table FILE.csv (profiles give their own contact positions "
                                 "and ellipse)")  # fmt: skip
     table = _table(args, args.wheel, args.rail, args.radius)
-    data = table.to_dict()
+    summary = contact_summary(table.y, table.rolling_radius_left, table.rolling_radius_right,
+                              table.contact_angle_left, table.contact_angle_right, table.roll)  # fmt: skip
+    data = table.to_dict() | {
+        "centred": summary["centred"],
+        "conicity": {f"{a * 1e3:g}mm": g for a, g in summary["conicity"].items()},
+    }
     if args.out:
         from railhunt.io.output import output_folder, write_csv, write_json
         from railhunt.io.plots_contact import plot_contact, plot_profiles
@@ -154,8 +164,7 @@ def _cmd_contact(args) -> int:
         f"flange-back {args.flange_back:g} m, r0 {args.radius:g} m; y step {info['step'] * 1e3:g} mm"
     )
     print(f"contact points at y = 0: {table.e0 * 2:.4f} m apart (e0 = {table.e0:.4f} m)")
-    print_summary(contact_summary(table.y, table.rolling_radius_left, table.rolling_radius_right,
-                                  table.contact_angle_left, table.contact_angle_right, table.roll))  # fmt: skip
+    print_summary(summary)
     print(f"{'y (mm)':>7} {'dr (mm)':>9} {'delta_l':>8} {'delta_r':>8} {'roll':>9} {'lift':>8}  (deg, mrad, mm)")
     for y in np.arange(-int(args.y_max * 1e3), int(args.y_max * 1e3) + 1):
         v = table.at(y * 1e-3)
@@ -222,44 +231,6 @@ def _cmd_conicity(args) -> int:
     return 0
 
 
-def apply_contact(args, model, params):
-    """``params`` with the contact's linearised values when one is named (else unchanged), and those values.
-
-    With ``--wheel``/``--rail`` (or the deprecated ``--contact WHEEL/RAIL``) the conicity, Kalker's
-    coefficients and c_g come from the profiles' geometry at ``--amplitude``
-    (:func:`railhunt.contact.linear.model_overrides`); with ``--contact-table FILE.csv`` the conicity is
-    EN 15302's of the table's Delta r = r_left - r_right at ``--amplitude``, and Kalker's coefficients are
-    the table's where it gives them with ``--shear-modulus``.
-
-    Parameters
-    ----------
-    args : argparse.Namespace
-        Parsed arguments of :func:`~railhunt.commands.contact_options.add_contact_options`.
-    model : Model
-        The vehicle model (its leading wheelset's rolling radius and half gauge).
-    params : Parameters
-        The parameter set to update.
-
-    Returns
-    -------
-    params : Parameters
-        The parameters with the contact's values (conicity, creep coefficients, ... in SI).
-    overrides : dict
-        The values that were set (empty for conical wheels).
-    """
-    chosen = contact_from_args(args, model, params, y_max=getattr(args, "y_max", 0.010))
-    if chosen.kind == "conical":
-        return params, {}
-    from railhunt.contact.linear import model_overrides  # SciPy: only when a contact is given
-
-    gravity = True if getattr(args, "contact_gravity", False) else None
-    if chosen.kind == "profiles":
-        over = model_overrides(chosen.table, args.amplitude, params, gravity=gravity)
-    else:
-        over = chosen.table.model_overrides(args.amplitude, params)
-    return params.updated(over, f"contact {chosen.label}"), over
-
-
 def _cmd_quasilinear(args) -> int:
     """linear critical speed with the contact linearised at each amplitude"""
     from railhunt.commands.common import model_and_parameters
@@ -271,7 +242,6 @@ def _cmd_quasilinear(args) -> int:
         args.wheel = "S1002"  # quasi-linear's default pair: S1002 on 60E1
     chosen = contact_from_args(args, model, params, y_max=max(0.010, float(amplitudes.max()) + 0.001))
     table = chosen.table
-    radius = float(table.info.get("radius", math.nan))
     gravity = True if args.contact_gravity else None
     result = critical_speed_vs_amplitude(
         model, params, table, amplitudes, vmin=args.vmin, vmax=args.vmax, gravity=gravity
@@ -281,7 +251,7 @@ def _cmd_quasilinear(args) -> int:
         heading = f"{model.name}, contact table {chosen.label}"
     else:
         data = result.to_dict() | {"contact": args.contact, "inclination": args.inclination, "gauge": args.gauge,
-                                   "flange_back": args.flange_back, "radius": radius}  # fmt: skip
+                                   "flange_back": args.flange_back, "radius": float(table.info["radius"])}  # fmt: skip
         heading = f"{model.name}, {args.contact} {args.inclination}, gauge {args.gauge:g} m, "
         heading += f"flange-back {args.flange_back:g} m"
     if args.out:

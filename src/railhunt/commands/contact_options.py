@@ -22,7 +22,7 @@ from typing import Any
 from railhunt.commands.common import quantity
 from railhunt.errors import RailhuntError
 
-__all__ = ["ChosenContact", "add_contact_options", "contact_from_args", "profile_from_option"]
+__all__ = ["ChosenContact", "add_contact_options", "apply_contact", "contact_from_args", "profile_from_option"]
 
 length = quantity("m", "length")
 
@@ -210,6 +210,44 @@ def contact_from_args(
         table_file, half_gauge=e0, shear_modulus=getattr(args, "shear_modulus", None), wheel_load=Q
     )
     return ChosenContact("table", table_file, table)
+
+
+def apply_contact(args, model, params):
+    """``params`` with the contact's linearised values when one is named (else unchanged), and those values.
+
+    With ``--wheel``/``--rail`` (or the deprecated ``--contact WHEEL/RAIL``) the conicity, Kalker's
+    coefficients and c_g come from the profiles' geometry at ``--amplitude``
+    (:func:`railhunt.contact.linear.model_overrides`); with ``--contact-table FILE.csv`` the conicity is
+    EN 15302's of the table's Delta r = r_left - r_right at ``--amplitude``, and Kalker's coefficients are
+    the table's where it gives them with ``--shear-modulus``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments of :func:`~railhunt.commands.contact_options.add_contact_options`.
+    model : Model
+        The vehicle model (its leading wheelset's rolling radius and half gauge).
+    params : Parameters
+        The parameter set to update.
+
+    Returns
+    -------
+    params : Parameters
+        The parameters with the contact's values (conicity, creep coefficients, ... in SI).
+    overrides : dict
+        The values that were set (empty for conical wheels).
+    """
+    chosen = contact_from_args(args, model, params, y_max=getattr(args, "y_max", 0.010))
+    if chosen.kind == "conical":
+        return params, {}
+    from railhunt.contact.linear import model_overrides  # SciPy: only when a contact is given
+
+    gravity = True if getattr(args, "contact_gravity", False) else None
+    if chosen.kind == "profiles":
+        over = model_overrides(chosen.table, args.amplitude, params, gravity=gravity)
+    else:
+        over = chosen.table.model_overrides(args.amplitude, params)
+    return params.updated(over, f"contact {chosen.label}"), over
 
 
 def _model_value(model, params, role: str, name: str, default):
