@@ -213,3 +213,56 @@ def test_the_profiles_table_read_back_gives_the_profiles_summary(tmp_path, capsy
         assert table["centred"][key] == pytest.approx(value, rel=1e-9, abs=1e-12)
     for key, value in profiles["conicity"].items():
         assert table["conicity"][key] == pytest.approx(value, rel=1e-6)
+
+
+@pytest.mark.parametrize(
+    "extra, culprit",
+    [
+        (["--coefficients", "contact"], "--contact-table: --coefficients contact and --creep polach need --wheel"),
+        (["--creep", "polach"], "--contact-table: --coefficients contact and --creep polach need --wheel"),
+        (["--shear-modulus", "80GPa"], "--shear-modulus: the contact table has no ellipse and Kalker's columns"),
+    ],
+)
+def test_the_nonlinear_commands_refuse_what_a_table_cannot_give(tmp_path, capsys, extra, culprit):
+    path, _ = _cone(tmp_path)
+    code, out, err = _run(capsys, "nonlinear", "simulate", "--speed", "20", "--contact-table", path, *extra,
+                          "--out", tmp_path / "x")  # fmt: skip
+    assert code == 2 and culprit in err and err.count("\n") == 1 and not out
+    assert not (tmp_path / "x").exists()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variation", ["constant", "point"])
+def test_the_command_and_the_function_build_one_vehicle_from_a_table(tmp_path, capsys, variation):
+    """nonlinear_vehicle of --contact-table FILE --shear-modulus G is vehicle(contact_table=FILE, shear_modulus=G)
+    (the centred coefficients of the table, constant), and with the per-point variation its rhs is the profiles'
+    Hertz-Kalker vehicle's (G = E / 2(1 + nu) of the profiles' steel); the notes name the coefficients' origin."""
+    import argparse
+
+    import numpy as np
+
+    import railhunt
+    from railhunt.commands.nonlinear import add_vehicle_options, nonlinear_vehicle
+    from railhunt.contact.hertz import STEEL
+    from railhunt.nonlinear.vehicle import vehicle
+
+    G = STEEL["E"] / (2 * (1 + STEEL["nu"]))
+    assert _run(capsys, "contact", "--wheel", "S1002", "--rail", "60E1", "--out", tmp_path / "c")[0] == 0
+    path = tmp_path / "c" / "contact_table.csv"
+    m = railhunt.load_model("coach17")
+    p = m.parameters()
+    parser = argparse.ArgumentParser()
+    add_vehicle_options(parser)
+    argv = ["--contact-table", str(path), "--shear-modulus", f"{G!r}Pa", "--coefficient-variation", variation]
+    command = nonlinear_vehicle(parser.parse_args([*argv, "--creep", "linear", "--flange", "off"]), m, p)
+    assert "f11, f22, f23" in capsys.readouterr().err
+    if variation == "constant":
+        function = vehicle(m, p, contact_table=path, shear_modulus=G, coefficient_variation="constant")
+    else:
+        args = parser.parse_args(["--wheel", "S1002", "--coefficients", "contact", "--creep", "linear", "--flange",
+                                  "off"])  # fmt: skip
+        function = nonlinear_vehicle(args, m, p)
+    x = np.zeros(2 * command.n)
+    x[m.coordinates.index("y1")] = 0.0043
+    x[command.n + m.coordinates.index("psi1")] = 0.01
+    np.testing.assert_allclose(command.rhs(x, None, 30.0), function.rhs(x, None, 30.0), rtol=1e-6, atol=1e-6)

@@ -23,6 +23,13 @@ __all__ = ["COMMANDS", "add_vehicle_options", "nonlinear_vehicle"]
 def nonlinear_vehicle(args, model, params):
     """The nonlinear vehicle the contact and creep options of :func:`add_vehicle_options` describe.
 
+    A contact table goes to :func:`railhunt.nonlinear.vehicle.vehicle` as ``contact_table``, read here by
+    :func:`~railhunt.commands.contact_options.contact_from_args` with the model's half gauge and wheel load
+    (which complete its ``e_*`` and ``n_*`` columns); ``vehicle`` takes the table's centred creep
+    coefficients where it has the ellipse and a shear modulus. Two things stay here: with
+    ``--coefficient-variation point`` (the default) such a table's coefficients are the Hertz-Kalker values
+    of every row (``coefficients="contact"``), and stderr says where each completed column came from.
+
     Parameters
     ----------
     args : argparse.Namespace
@@ -43,47 +50,36 @@ def nonlinear_vehicle(args, model, params):
     chosen = contact_from_args(
         args, model, params, radius=float(cp["rolling_radius"][0]), half_gauge=float(cp["half_gauge"][0])
     )
-    contact = "conical" if chosen.table is None else chosen.table
     variation = getattr(args, "coefficient_variation", "point")
+    contact = {}
     if chosen.kind == "table":
         if args.coefficients == "contact" or args.creep == "polach":
             raise RailhuntError(
                 "--contact-table: --coefficients contact and --creep polach need --wheel/--rail (a table's own "
                 "coefficients come with its ellipse columns and --shear-modulus)"
             )
-        contact.point_creep()  # refuses ellipse columns without their normal force
-        if contact.coefficients is not None:  # the table's ellipse with G: its coefficients, per row or centred
-            coefficients = "contact" if variation == "point" else {**contact.coefficients, "f33": 0.0}
-        elif args.shear_modulus is not None:
-            raise RailhuntError(
-                "--shear-modulus: the contact table has no ellipse and Kalker's columns (a_*, c11_*, ...)"
-            )
-        origin = {}
-        for column, where in contact.provenance.items():
-            if where != "file":
-                if column in ("f11", "f22", "f23") and variation == "constant":
-                    where = "model: constant (--coefficient-variation constant)"
-                origin.setdefault(where, []).append(column)
-        for where, columns in origin.items():
-            print(f"railhunt: note: {contact.name}: {', '.join(columns)} {where}", file=sys.stderr)
+        if chosen.table.coefficients is not None and variation == "point":
+            coefficients = "contact"  # the table's ellipse with G, per row (vehicle() would take the centred ones)
+        contact = {"contact_table": chosen.table}
     elif chosen.kind == "profiles":
+        contact = {"contact": chosen.table}
         if args.coefficients == "contact":
             coefficients = "contact"  # the Hertz-Kalker values of the profiles (per point, or centred if constant)
         if args.creep == "polach":
             from railhunt.contact.linear import centred_contact
 
-            hz, _ = centred_contact(contact, float(cp["wheel_load"][0]))
+            hz, _ = centred_contact(chosen.table, float(cp["wheel_load"][0]))
             law_options["semi_axes"] = (hz.a, hz.b)
     elif args.coefficients == "contact":
         raise RailhuntError("--coefficients contact needs a wheel/rail pair (--wheel S1002 --rail 60E1)")
     if args.creep == "polach":
         law_options.update({"k_a": args.polach_ka, "k_s": args.polach_ks})
     if args.flange is None:  # conical wheels have no flange in their geometry; a table or profiles have
-        args.flange = "spring" if isinstance(contact, str) else "geometry"  # contact is "conical" or a table
-    return vehicle(
+        args.flange = "geometry" if contact else "spring"
+    veh = vehicle(
         model,
         params,
-        contact=contact,
+        **contact,
         creep=args.creep,
         friction=args.friction,
         flange=args.flange,
@@ -93,6 +89,21 @@ def nonlinear_vehicle(args, model, params):
         coefficients=coefficients,
         coefficient_variation=variation,
     )
+    if chosen.kind == "table":
+        _provenance_notes(chosen.table, variation)
+    return veh
+
+
+def _provenance_notes(table, variation: str) -> None:
+    """One note on stderr per origin of the table's completed columns and of its creep coefficients."""
+    origin = {}
+    for column, where in table.provenance.items():
+        if where != "file":
+            if column in ("f11", "f22", "f23") and variation == "constant":
+                where = "model: constant (--coefficient-variation constant)"
+            origin.setdefault(where, []).append(column)
+    for where, columns in origin.items():
+        print(f"railhunt: note: {table.name}: {', '.join(columns)} {where}", file=sys.stderr)
 
 
 def _contact_name(args) -> str:
