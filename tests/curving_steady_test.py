@@ -144,6 +144,22 @@ def test_linear_and_nonlinear_agree_in_a_large_radius(coach):
     assert np.abs(non.q - lin.q).max() < 0.01 * np.abs(lin.q).max()
 
 
+@pytest.mark.parametrize("name", ["coach17", "wheelset_gyro", "bogie_kalker"])
+def test_nonlinear_balance_with_linear_forces_is_the_linear_solve(name):
+    """Conical wheels, linear creep, no flange: the nonlinear balance F_wr - K_S(v) q + F_curve = 0 is the
+    linear system's K(v) q = F, so both methods give the same q (K_S(v) = K(v) - K_c, the split the vehicle
+    makes; wheelset_gyro has speed terms, bogie_kalker Kalker's law with its spin and gravitational terms, whose
+    contact-angle terms are nonlinear beyond first order: 1e-6 of q at shifts of a millimetre)."""
+    m = railhunt.load_model(name)
+    p = m.parameters()
+    veh = vehicle(m, p, creep="linear", flange="off")
+    R, v = 3000.0, 25.0
+    lin = steady_curving(m, p, R, 0.0, v, method="linear")
+    non = steady_curving(m, p, R, 0.0, v, vehicle=veh)
+    np.testing.assert_allclose(non.q, lin.q, rtol=0, atol=1e-6 * np.abs(lin.q).max())
+    assert non.residual < 1e-6 * float(np.max(veh.wheelrail.Q))
+
+
 def test_derived_body_positions_and_suspension_force(coach):
     # the track offsets come from a rigid yaw of the vehicle in derivation/curving.py: the bogies at +-l,
     # the wheelsets at +-l +-a, the car body at the centre

@@ -81,32 +81,31 @@ def _continuation(veh, residual_at, q0, speed, tol, *, steps: int = 4, smallest:
     return q, residual_at(q, done)[1], done
 
 
-def _stiffness(veh, v):
-    """K_S(v): the stiffness of every force but the contact at speed v."""
-    K = np.array(veh.K_V, dtype=float)
-    for k, (_, Kk) in (veh.speed_terms or {}).items():
-        K = K + float(v) ** k * Kk
-    return K
+def _linear_balance(model, params, v, kappa, A, terms):
+    """K(v), the stiffness K_S(v) of every force but the contact, and q of the linear balance.
 
-
-def _linear_solution(model, params, v, kappa, A, terms):
-    """q of the linear balance: K(v) q = kappa (G_0 - C_c[:, psi] 1) - A M u."""
+    K(v) is the linear system's (:meth:`~railhunt.model.system.LinearSystem.stiffness_matrix`, the one sum
+    of its K_k), K_S(v) = K(v) - K_c with K_c the contact's linear stiffness
+    (:func:`~railhunt.nonlinear.vehicle.contact_linearisation`): the split the nonlinear vehicle makes of
+    the same system. The linear balance is K(v) q = kappa (G_0 - C_c[:, psi] 1) - A M u.
+    """
     from railhunt.nonlinear.vehicle import contact_linearisation
     from railhunt.nonlinear.wheelrail import wheelset_list
 
     system = model.system(params)
     n = system.n
-    K = sum(float(v) ** k * np.asarray(Kk, dtype=float) for k, Kk in system.K_terms.items())
-    Cc, _, _ = contact_linearisation(model, params)
+    K = system.stiffness_matrix(v)[:n, :n]
+    Cc, Kc, _ = contact_linearisation(model, params)
     ipsi = [model.coordinates.index(w["yaw"]) for w in wheelset_list(model)]
     F = terms.force(kappa, A)[:n] - kappa * Cc[:, ipsi].sum(axis=1)
     try:
-        return np.linalg.solve(K, F)
+        q = np.linalg.solve(K, F)
     except np.linalg.LinAlgError:
         raise RailhuntError(
             f"model {model.name!r}: its stiffness matrix is singular at {v:g} m/s (a body held by nothing "
             "laterally): no quasi-static curving"
         ) from None
+    return K, K - Kc, q
 
 
 def steady_curving(
@@ -136,8 +135,10 @@ def steady_curving(
         ``linear``: conical wheels, linear creep, one linear solve; ``nonlinear``: the forces of
         ``vehicle`` (default: conical wheels, linear creep, the flange spring).
     vehicle : Vehicle, optional
-        The nonlinear vehicle (:func:`railhunt.nonlinear.vehicle.vehicle`) of the nonlinear method;
-        the linear method reports its quantities with the conical, linear-creep forces.
+        The nonlinear vehicle (:func:`railhunt.nonlinear.vehicle.vehicle`) of ``model`` at ``params``, for
+        the nonlinear method (its wheel-rail forces; the stiffness of the other forces is the linear
+        system's less the contact's, the split the vehicle makes); the linear method reports its
+        quantities with the conical, linear-creep forces.
     tol : float, optional
         Relative tolerance of the nonlinear balance (to the largest wheel load).
 
@@ -182,9 +183,8 @@ def steady_curving(
     eta = np.zeros(m_inputs)
     qd = np.zeros(n)
     qd[veh.wheelrail.ipsi] = speed * kappa  # the frame's yaw rate, seen by the creepages
-    q0 = _linear_solution(model, params, speed, kappa, A, terms)
+    _, K, q0 = _linear_balance(model, params, speed, kappa, A, terms)  # K: K_S(v), the non-contact stiffness
     F_curve = terms.force(kappa, A)[:n]
-    K = _stiffness(veh, speed)
 
     def residual_at(q, fraction):
         """The balance at ``fraction`` of the curve's terms (curvature, yaw rate, lateral acceleration)."""
