@@ -187,3 +187,12 @@ def test_vary_sweeps_a_design_parameter(capsys, tmp_path):
     assert [float(r["kox"]) for r in rows] == [64e3, 256e3, 1e6]
     code, out, err = _run(capsys, "--radius", "500m", "--speed", "20", "--vary", "kxx", "1", "--out", str(out_dir))
     assert code == 2 and "--vary: model 'coach17' has no parameter 'kxx'" in err
+    # the study machinery's checks: a value 256 times below the preset is warned about, in the output's notes too
+    code, out, err = _run(capsys, "--radius", "500m", "--cant", "100mm", "--cant-deficiency", "50mm", "--method",
+                          "linear", "--vary", "kox", "1kN/m", "--out", str(tmp_path / "far"))  # fmt: skip
+    warning = "--vary of kox = 1000 is 0.00391 times its preset value 256000"
+    assert code == 0 and f"railhunt: warning: {warning}" in err
+    assert any(warning in n for n in json.loads((tmp_path / "far" / "curving.json").read_text())["notes"])
+    code, out, err = _run(capsys, "--radius", "500m", "--speed", "20", "--vary", "kox", "1e-3kN/m", "--out",
+                          str(tmp_path / "refused"))  # fmt: skip
+    assert code == 2 and err.startswith("railhunt: error: ") and "kox" in err and err.count("\n") == 1

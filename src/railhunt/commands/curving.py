@@ -135,22 +135,21 @@ def _precheck(args) -> None:
 
 
 def _designs(args, model, params) -> list:
-    """(value, parameters) of each value of ``--vary NAME V ...``, checked against the preset value."""
-    from railhunt.model.limits import check_relative
-    from railhunt.model.units import parse_quantity  # a bad unit is a UnitError, a RailhuntError
+    """(value, parameters) of each value of ``--vary NAME V ...``: the study machinery's designs and checks.
+
+    :func:`railhunt.studies.study.parameter_designs` makes the parameter sets (units, limits, derived
+    defaults following), :func:`railhunt.commands.studies.check_values` warns about a value far from the
+    preset's, as for ``railhunt study``.
+    """
+    from railhunt.commands.studies import check_values
+    from railhunt.studies.study import parameter_designs
 
     name, texts = args.vary[0], args.vary[1:]
     if name not in model.parameter_table:
         raise RailhuntError(f"--vary: model {model.name!r} has no parameter {name!r}")
-    unit = model.parameter_table[name].unit
-    out = []
-    for text in texts:
-        value = parse_quantity(text, unit, f"--vary {name}")
-        note = check_relative(name, value, float(params[name]), f"--vary {name}")
-        if note:
-            print(f"railhunt: warning: {note}", file=sys.stderr)
-        out.append((value, params.replace(**{name: value})))
-    return out
+    check_values(model, params, name, texts, "--vary")
+    values, designs = parameter_designs(model, params, name, texts)
+    return [(float(value), design) for value, design in zip(values, designs)]
 
 
 def _cmd_curving(args) -> int:
@@ -167,15 +166,16 @@ def _cmd_curving(args) -> int:
         return _transient(args, model, params, cases[0])
     designs = [(None, params)] if args.vary is None else _designs(args, model, params)
     if args.vary is not None:
-        cases, swept = cases * len(designs), args.vary[0]
+        swept = args.vary[0]
     alpha = 0.85 if args.freight else 1.0
     results, assessments = [], []
-    for (R, D, v), (_, p) in zip(cases, designs * (len(cases) // len(designs))):
+    for _, p in designs:  # one design and a sweep of the curve, or one curve and the designs of --vary
         veh = None if args.method == "linear" else nonlinear_vehicle(args, model, p)
         Q0 = float(wheelset_parameters(model, p)["wheel_load"].max())
-        r = steady_curving(model, p, R, D, v, method=args.method, vehicle=veh)
-        results.append(r)
-        assessments.append(assess_curving(r, Q0, alpha=alpha, friction=args.friction))
+        for R, D, v in cases:
+            r = steady_curving(model, p, R, D, v, method=args.method, vehicle=veh)
+            results.append(r)
+            assessments.append(assess_curving(r, Q0, alpha=alpha, friction=args.friction))
     values = None if args.vary is None else [value for value, _ in designs]
     extra = {"assessment": [a.to_dict() for a in assessments]}
     if values is not None:

@@ -20,7 +20,7 @@ from railhunt.errors import RailhuntError
 from railhunt.stability.critical import METHODS
 from railhunt.studies.study import MAP_LIMIT
 
-__all__ = ["COMMANDS", "add_run_options", "run_options"]
+__all__ = ["COMMANDS", "add_run_options", "run_options", "check_values"]
 
 
 def add_run_options(p: argparse.ArgumentParser) -> None:
@@ -73,8 +73,20 @@ def run_options(args) -> dict:
     return {"workers": workers, "scheduler": scheduler, "serial": args.serial}
 
 
-def _check_values(model, params, name: str, values, option: str) -> None:
-    """Each value of a study against the parameter's preset value (a factor of 1e6 refused, 100 warned)."""
+def check_values(model, params, name: str, values, option: str) -> None:
+    """Each value of a study against the parameter's preset value (a factor of 1e6 refused, 100 warned).
+
+    Parameters
+    ----------
+    model, params :
+        The model and the base parameter set.
+    name : str
+        The parameter (a name the model lacks is left to the study to refuse).
+    values : sequence
+        SI numbers or strings with units.
+    option : str
+        The option that gave them, for the messages (``--values``, ``--range``, ``--vary``).
+    """
     from railhunt.commands.common import deferred_warnings, warn
     from railhunt.model.limits import check_relative
     from railhunt.model.units import parse_quantity
@@ -96,7 +108,7 @@ def _values(model, name: str, args, params=None) -> list:
 
     if args.values:
         if params is not None:
-            _check_values(model, params, name, args.values, "--values")
+            check_values(model, params, name, args.values, "--values")
         return list(args.values)
     if args.range:
         from railhunt.studies.study import values_from_range
@@ -109,7 +121,7 @@ def _values(model, name: str, args, params=None) -> list:
             raise RailhuntError(f"--range: N must be a whole number, got {args.range[2]!r}") from None
         values = list(values_from_range(start, stop, n, f"--range of {name}"))
         if params is not None:
-            _check_values(model, params, name, [values[0], values[-1]], "--range")
+            check_values(model, params, name, [values[0], values[-1]], "--range")
         return values
     raise RailhuntError("give --values V ... or --range START STOP N (or --paper)")
 
@@ -216,7 +228,7 @@ def _cmd_map(args) -> int:
         values = values_from_range(
             parse_quantity(start, unit, name), parse_quantity(stop, unit, name), count, f"map axis {name}"
         )
-        _check_values(model, params, name, [values[0], values[-1]], "map")
+        check_values(model, params, name, [values[0], values[-1]], "map")
         axes.append((name, values))
     result = study_map(
         model,

@@ -103,17 +103,15 @@ def comfort_study(model, params, name: str, values, output: str, speed: float, t
         raise RailhuntError(f"unknown comfort output {output!r} (outputs: {', '.join(COMFORT_OUTPUTS)})")
     if not (np.isfinite(speed) and speed > 0):
         raise RailhuntError(f"--speed must be a positive speed for a comfort study (got {speed!r} m/s)")
-    model.parameter_info(name)
-    values = list(values)
-    if not values:
-        raise RailhuntError(f"study of {name!r}: no values given")
+    from railhunt.studies.study import parameter_designs
+
+    checked, designs = parameter_designs(model, params, name, values)
     spectrum = track_spectrum(track)  # checked once, named in the error
-    designs = [params.updated({name: v}, "study") for v in values]
     out = np.array([comfort_output(model, p, output, float(speed), spectrum) for p in designs])
     return ComfortStudyResult(
         parameter=name,
         unit=model.parameter_table[name].unit,
-        values=np.array([p[name] for p in designs]),
+        values=checked,
         output=output,
         output_unit=OUTPUT_UNITS.get(output, "1"),
         value=out,

@@ -13,7 +13,7 @@ from railhunt.errors import RailhuntError
 from railhunt.model.results import finite_list, to_dataframe
 from railhunt.studies.parallel import map_tasks
 
-__all__ = ["StudyResult", "MapResult", "study", "study_map", "values_from_range", "MAP_LIMIT"]
+__all__ = ["StudyResult", "MapResult", "study", "study_map", "values_from_range", "parameter_designs", "MAP_LIMIT"]
 
 #: Largest 2-D map without --force.
 MAP_LIMIT = 2500
@@ -122,6 +122,46 @@ def values_from_range(start: float, stop: float, n: int, name: str = "range") ->
     if stop <= start:
         raise RailhuntError(f"{name}: the range is empty or reversed (start {start:g} >= stop {stop:g})")
     return np.linspace(start, stop, int(n))
+
+
+def parameter_designs(model, params, name: str, values) -> tuple[np.ndarray, list]:
+    """The designs of a one-parameter study: ``params`` with ``name`` at each value, derived defaults following.
+
+    The one place a study turns its values into parameter sets (:func:`study`, the comfort study,
+    ``railhunt curving --vary``).
+
+    Parameters
+    ----------
+    model : Model
+        The model; an unknown ``name`` is refused with the nearest known name.
+    params : Parameters
+        The base parameter set.
+    name : str
+        The parameter to vary.
+    values : sequence
+        SI numbers or strings with units (``"300 kN/m"``), each checked against the parameter's limits.
+
+    Returns
+    -------
+    values : numpy.ndarray
+        The values in SI.
+    designs : list of Parameters
+        One parameter set per value (derived defaults such as c_g recomputed).
+
+    Examples
+    --------
+    >>> import railhunt
+    >>> m = railhunt.load_model("coach17")
+    >>> values, designs = parameter_designs(m, m.parameters(), "kox", ["250 kN/m", 3e5])
+    >>> values.tolist(), designs[1]["kox"]
+    ([250000.0, 300000.0], 300000.0)
+    """
+    model.parameter_info(name)
+    values = list(values)
+    if not values:
+        raise RailhuntError(f"study of {name!r}: no values given")
+    designs = [params.updated({name: v}, "study") for v in values]  # units and limits, named
+    return np.array([float(p[name]) for p in designs]), designs
 
 
 @dataclass(frozen=True, eq=False)
@@ -237,17 +277,13 @@ def study(
     >>> [round(float(v), 2) for v in r.critical_speed]
     [23.93, 25.89]
     """
-    model.parameter_info(name)
-    values = list(values)
-    if not values:
-        raise RailhuntError(f"study of {name!r}: no values given")
-    checked = [params.updated({name: v}, "study")[name] for v in values]  # units and limits, named
+    checked, _ = parameter_designs(model, params, name, values)
     options = {"vmin": vmin, "vmax": vmax, "step": step, "tol": tol, "method": method, "continuation": continuation}
-    rows = evaluate(model, params, [{name: v} for v in checked], options=options, **run)
+    rows = evaluate(model, params, [{name: float(v)} for v in checked], options=options, **run)
     return StudyResult(
         parameter=name,
         unit=model.parameter_table[name].unit,
-        values=np.array(checked),
+        values=checked,
         critical_speed=np.array([r[1] for r in rows]),
         frequency_hz=np.array([r[2] for r in rows]),
         mode=[r[3] for r in rows],
