@@ -223,3 +223,52 @@ def test_growth_rate_in_a_huge_radius_is_the_linear_models(coach):
         A = m.system(p).state_matrix(v)
         assert r.growth_rate == pytest.approx(float(np.max(np.linalg.eigvals(A).real)), rel=1e-3, abs=1e-3)
     assert r.to_dict()["stable"] == (r.growth_rate < 0)
+
+
+STOPS = '''"""coach17 with lateral bump stops in the central suspension (a user's variant)."""
+
+from derivation.models.coach17 import build as coach17
+
+
+def build():
+    m = coach17().variant("coach17_stops", "coach17 with lateral bump stops")
+    c = m.parameter("c_stop", "m", "lateral bump stop clearance", "test", 0.03)
+    k = m.parameter("k_stop", "N/m", "lateral bump stop stiffness", "test", 1e6)
+    for j in (1, 2):
+        m.bump_stop(f"central lateral, bogie {j}", clearance=c, stiffness=k)
+    return m
+'''
+
+
+@pytest.mark.slow
+def test_a_bump_stop_holds_the_curving_stroke_at_its_clearance(coach, tmp_path):
+    """The nonlinear suspension laws take part in the balance, at the strokes of q + kappa offsets (the
+    coordinates relative to the tangent at the vehicle's centre, as the linear elements' G_0 = -K_S offsets):
+    a stop never reached leaves coach17's equilibrium as it is; a rigid one (1 GN/m) holds the body-bogie
+    lateral stroke y_c +- l psi_c + h_cc phi_c - y_b + h_cb phi_b at its clearance; an internal force, it leaves
+    the vehicle's sum Y = m a_q unchanged."""
+    from derivation.generate import derive_file
+
+    source = tmp_path / "coach17_stops.py"
+    source.write_text(STOPS, encoding="utf-8")
+    derive_file(source, tmp_path / "out")
+    m = railhunt.load_model(tmp_path / "out" / "coach17_stops.py")
+    plain, plain_p = coach
+    R, v = 600.0, 25.0
+    free = steady_curving(plain, plain_p, R, 0.0, v, vehicle=vehicle(plain, plain_p, creep="linear", flange="off"))
+    idx = m.coordinates.index
+    for clearance, stiffness in ((1.0, 1e6), (0.005, 1e9)):
+        p = m.parameters().replace(c_stop=clearance, k_stop=stiffness)
+        r = steady_curving(m, p, R, 0.0, v, vehicle=vehicle(m, p, creep="linear", flange="off"))
+        q = r.q + curving_terms(m, p).offsets / R
+        strokes = [
+            q[idx("yc")] + sign * p["l"] * q[idx("psic")] + p["hcc"] * q[idx("phic")] - q[idx(f"yb{j}")]
+            + p["hcb"] * q[idx(f"phib{j}")]
+            for j, sign in ((1, 1.0), (2, -1.0))
+        ]  # fmt: skip
+        assert sum(w.sum_Y for w in r.wheelsets) == pytest.approx(sum(w.sum_Y for w in free.wheelsets), rel=1e-9)
+        if clearance == 1.0:
+            np.testing.assert_allclose(r.q, free.q, rtol=0, atol=1e-12)
+            assert all(-0.08 < s < -0.04 for s in strokes)  # what the stop is then to hold at 5 mm
+        else:
+            assert all(0 <= -s - clearance < 2e-5 for s in strokes), strokes

@@ -8,7 +8,9 @@ rest: q' = q'' = 0, and its coordinates q solve
 
 with F_wr the wheel-rail forces (the frame's yaw rate v kappa in every wheelset's creepages), K_S the
 stiffness of every force but the contact, G_0 the suspension's force per unit curvature and M u the
-lateral inertia. This is the quasi-static curving of Newland (1968) and Boocock (1969) for linear
+lateral inertia; the model's nonlinear suspension laws (bump stops, ...) add their forces beyond the linear
+elements at the strokes of q + kappa offsets, the coordinates relative to the tangent at the vehicle's
+centre (G_0 = -K_S offsets is the same for the linear elements). This is the quasi-static curving of Newland (1968) and Boocock (1969) for linear
 creep and conical wheels, and of Elkins & Gostling (1977) with nonlinear creep and profile geometry;
 GENSYS's QUASI solves the same balance (Iwnicki (ed.), *Handbook of Railway Vehicle Dynamics*, 2006,
 ch. 9, eq. 9.1-9.9).
@@ -43,7 +45,7 @@ __all__ = ["METHODS", "steady_curving"]
 METHODS = ("linear", "nonlinear")
 
 
-def _continuation(veh, residual_at, q0, speed, tol, *, steps: int = 4, smallest: float = 1.0 / 1024):
+def _continuation(veh, residual_at, q0, speed, tol, *, laws=None, steps: int = 4, smallest: float = 1.0 / 1024):
     """Solve residual_at(q, 1) = 0 by continuation in the fraction of the curve's terms.
 
     From the straight track (fraction 0, q = 0) in steps, each solved with SciPy's ``root`` (Powell's
@@ -65,8 +67,9 @@ def _continuation(veh, residual_at, q0, speed, tol, *, steps: int = 4, smallest:
             return residual_at(x, target)[0]
 
         def jac(x, target=target):
-            J = veh.linearise(np.concatenate([x, residual_at(x, target)[1]]), eta, speed)[1]
-            return veh.M @ J[n:, :n]
+            rate = residual_at(x, target)[1]
+            J = veh.linearise(np.concatenate([x, rate]), eta, speed)[1]
+            return veh.M @ J[n:, :n] + (0.0 if laws is None else laws.jacobian_correction(x, rate, target))
 
         guess = q0 * target if done == 0.0 else q * (target / done)
         sol = root(f, guess, jac=jac, method="hybr", options={"xtol": 1e-12})
@@ -79,6 +82,35 @@ def _continuation(veh, residual_at, q0, speed, tol, *, steps: int = 4, smallest:
             if step < smallest:
                 break
     return q, residual_at(q, done)[1], done
+
+
+class _SuspensionInCurve:
+    """The model's nonlinear suspension laws in the curve (none: zero forces).
+
+    Their strokes are those of the coordinates relative to the tangent at the vehicle's centre,
+    q + kappa x offsets (x^2 / 2 laterally, x in yaw: the curving terms' ``offsets``), as the linear
+    elements' are (their force per unit curvature is G_0 = -K_S offsets), at rest (q' = 0 in the frame).
+    The vehicle's Jacobian takes the laws at q and the frame's yaw rate; ``jacobian_correction`` replaces
+    that part with theirs at the curve's strokes, by the same forward differences.
+    """
+
+    def __init__(self, veh, offsets, h: float = 1e-7):
+        self.law, self.offsets, self.h, self.n = veh.suspension, offsets, h, veh.n
+
+    def forces(self, q, fraction):
+        if self.law is None:
+            return 0.0
+        return self.law(q + fraction * self.offsets, np.zeros(self.n))
+
+    def _jacobian(self, q, qd):
+        X = q + np.vstack([np.zeros(self.n), self.h * np.eye(self.n)])
+        F = self.law(X, np.broadcast_to(qd, X.shape))
+        return ((F[1:] - F[0]) / self.h).T
+
+    def jacobian_correction(self, q, rate, fraction):
+        if self.law is None:
+            return 0.0
+        return self._jacobian(q + fraction * self.offsets, np.zeros(self.n)) - self._jacobian(q, rate)
 
 
 def _linear_balance(model, params, v, kappa, A, terms):
@@ -186,10 +218,13 @@ def steady_curving(
     _, K, q0 = _linear_balance(model, params, speed, kappa, A, terms)  # K: K_S(v), the non-contact stiffness
     F_curve = terms.force(kappa, A)[:n]
 
+    laws = _SuspensionInCurve(veh, kappa * np.asarray(terms.offsets[:n], dtype=float))
+
     def residual_at(q, fraction):
         """The balance at ``fraction`` of the curve's terms (curvature, yaw rate, lateral acceleration)."""
         rate = fraction * qd
-        return veh.wheelrail.generalized(q, rate, eta, speed) - K @ q + fraction * F_curve, rate
+        F = veh.wheelrail.generalized(q, rate, eta, speed) - K @ q + fraction * F_curve
+        return F + laws.forces(q, fraction), rate
 
     def residual(q):
         return residual_at(q, 1.0)[0]
@@ -198,7 +233,7 @@ def steady_curving(
     if method == "linear":
         q = q0
     else:
-        q, qd, fraction = _continuation(veh, residual_at, q0, speed, tol)
+        q, qd, fraction = _continuation(veh, residual_at, q0, speed, tol, laws=laws)
         if fraction < 1.0:
             wheelsets = wheelset_quantities(veh, terms, q, qd, eta, speed, kappa * fraction)
             worst_ws = max(wheelsets, key=lambda w: max(w.left["Y_Q"], w.right["Y_Q"]))
@@ -216,6 +251,8 @@ def steady_curving(
     # dampers see relative rates, so the frame's yaw rate enters through the creepages alone)
     lateral = np.array([mo == "lateral" for mo in model.module.COORDINATE_MOTIONS[:n]], dtype=float)
     J = veh.linearise(np.concatenate([q, qd]), eta, speed)[1]
+    if laws.law is not None:  # the suspension laws at the curve's strokes
+        J[n : 2 * n, :n] += np.linalg.solve(veh.M, laws.jacobian_correction(q, qd, 1.0))
     growth = float(np.max(np.linalg.eigvals(J).real))
     if growth > 0:
         notes.append(
