@@ -240,19 +240,26 @@ def build():
 '''
 
 
+@pytest.fixture(scope="module")
+def stops(tmp_path_factory):
+    """coach17 with lateral bump stops in its central suspension, derived from a model file."""
+    from derivation.generate import derive_file
+
+    folder = tmp_path_factory.mktemp("stops")
+    source = folder / "coach17_stops.py"
+    source.write_text(STOPS, encoding="utf-8")
+    derive_file(source, folder / "out")
+    return railhunt.load_model(folder / "out" / "coach17_stops.py")
+
+
 @pytest.mark.slow
-def test_a_bump_stop_holds_the_curving_stroke_at_its_clearance(coach, tmp_path):
+def test_a_bump_stop_holds_the_curving_stroke_at_its_clearance(coach, stops):
     """The nonlinear suspension laws take part in the balance, at the strokes of q + kappa offsets (the
     coordinates relative to the tangent at the vehicle's centre, as the linear elements' G_0 = -K_S offsets):
     a stop never reached leaves coach17's equilibrium as it is; a rigid one (1 GN/m) holds the body-bogie
     lateral stroke y_c +- l psi_c + h_cc phi_c - y_b + h_cb phi_b at its clearance; an internal force, it leaves
     the vehicle's sum Y = m a_q unchanged."""
-    from derivation.generate import derive_file
-
-    source = tmp_path / "coach17_stops.py"
-    source.write_text(STOPS, encoding="utf-8")
-    derive_file(source, tmp_path / "out")
-    m = railhunt.load_model(tmp_path / "out" / "coach17_stops.py")
+    m = stops
     plain, plain_p = coach
     R, v = 600.0, 25.0
     free = steady_curving(plain, plain_p, R, 0.0, v, vehicle=vehicle(plain, plain_p, creep="linear", flange="off"))
@@ -272,3 +279,40 @@ def test_a_bump_stop_holds_the_curving_stroke_at_its_clearance(coach, tmp_path):
             assert all(-0.08 < s < -0.04 for s in strokes)  # what the stop is then to hold at 5 mm
         else:
             assert all(0 <= -s - clearance < 2e-5 for s in strokes), strokes
+
+
+@pytest.mark.slow
+def test_the_transient_equations_rest_at_the_steady_balance_with_a_bump_stop(stops, monkeypatch):
+    """In the circular curve the transient run's equations (railhunt.curving.transient) vanish at the steady
+    equilibrium, with the stop engaged (0.1 mm into it): the two implementations of the suspension laws in a
+    curve agree (the run's right-hand side is taken from the integrator's call)."""
+    import railhunt.nonlinear.rosenbrock as ros
+    from railhunt.curving import designed_track, speed_for_cant_deficiency
+    from railhunt.curving.transient import transient_curving
+
+    m = stops
+    p = m.parameters().replace(c_stop=0.01, k_stop=1e7)
+    veh = vehicle(m, p, creep="she", flange="spring")
+    R, cant = 600.0, 0.05
+    v = speed_for_cant_deficiency(R, cant, 0.05)
+    steady = steady_curving(m, p, R, cant, v, vehicle=veh)
+    q = steady.q + curving_terms(m, p).offsets / R
+    stroke = q[m.coordinates.index("yc")] + p["l"] * q[m.coordinates.index("psic")] - q[m.coordinates.index("yb1")]
+    stroke += p["hcc"] * q[m.coordinates.index("phic")] + p["hcb"] * q[m.coordinates.index("phib1")]
+    assert -0.0102 < stroke < -0.01  # in the stop
+    seen = {}
+
+    def capture(rhs, linearise, t_end, x0, t, **options):
+        seen["rhs"], seen["linearise"] = rhs, linearise
+        return np.zeros((t.size, x0.size)), {}
+
+    monkeypatch.setattr(ros, "rosenbrock", capture)
+    track = designed_track(R, cant, 40.0, curve_length=200.0, straight=30.0)
+    transient_curving(veh, track, v, dt=1.0, end=30.0 + 40.0 + 100.0)
+    n = veh.n
+    x = np.concatenate([steady.q, np.zeros(n)])
+    tt = (30.0 + 40.0 + 60.0) / v  # every body in the circular curve
+    scale = float(np.max(veh.wheelrail.Q))
+    for f in (seen["rhs"](tt, x), seen["linearise"](tt, x)[0]):
+        assert np.abs(f[:n]).max() < 1e-12
+        assert np.abs(veh.M @ f[n:]).max() < 1e-5 * scale

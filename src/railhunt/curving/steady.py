@@ -10,10 +10,10 @@ with F_wr the wheel-rail forces (the frame's yaw rate v kappa in every wheelset'
 stiffness of every force but the contact, G_0 the suspension's force per unit curvature and M u the
 lateral inertia; the model's nonlinear suspension laws (bump stops, ...) add their forces beyond the linear
 elements at the strokes of q + kappa offsets, the coordinates relative to the tangent at the vehicle's
-centre (G_0 = -K_S offsets is the same for the linear elements). This is the quasi-static curving of Newland (1968) and Boocock (1969) for linear
-creep and conical wheels, and of Elkins & Gostling (1977) with nonlinear creep and profile geometry;
-GENSYS's QUASI solves the same balance (Iwnicki (ed.), *Handbook of Railway Vehicle Dynamics*, 2006,
-ch. 9, eq. 9.1-9.9).
+centre (G_0 = -K_S offsets is the same for the linear elements). This is the quasi-static curving of
+Newland (1968) and Boocock (1969) for linear creep and conical wheels, and of Elkins & Gostling (1977)
+with nonlinear creep and profile geometry; GENSYS's QUASI solves the same balance (Iwnicki (ed.),
+*Handbook of Railway Vehicle Dynamics*, 2006, ch. 9, eq. 9.1-9.9).
 
 Two methods:
 

@@ -7,7 +7,8 @@ curvature kappa(s + x) and the cant theta(s + x). The equations are the nonlinea
 
 * the frame's yaw rate v kappa(s + x_w) added to each wheelset's yaw rate in its creepages (and not
   in the suspension's dampers, which see relative rates);
-* the suspension's force per unit curvature (the derived G_0) at the curvature at the centre;
+* the suspension's force per unit curvature (the derived G_0) at the curvature at the centre, and the
+  model's nonlinear suspension laws at the strokes of q + kappa offsets there (as in the steady balance);
 * each body's inertial force in its local frame, -M (a_j u_j) with a_j = v^2 kappa cos theta - g sin
   theta (towards the centre) at the body, and -M (alpha_j e_yaw) with alpha_j = v^2 dkappa/ds, the
   frame's yaw acceleration in a transition.
@@ -200,20 +201,32 @@ def transient_curving(
         out[wr.ieta] = irregularity.alignment(start + speed * tt + xw[wr.ieta])
         return out
 
+    laws, offsets = veh.suspension, np.asarray(terms.offsets[:n], dtype=float)
+
+    def in_curve(tt, x, xm):
+        """The suspension laws at the curve's strokes (q + kappa offsets) and relative rates, for the vehicle's
+        (at q and the rates with the frame's yaw rate)."""
+        if laws is None:
+            return 0.0
+        kappa = float(track.curvature_at(start + speed * tt))
+        out = np.zeros(2 * n)
+        out[n:] = Minv @ (laws(x[:n] + kappa * offsets, x[n:]) - laws(x[:n], xm[n:]))
+        return out
+
     def rhs(tt, x):
         shift, extra = frame(tt)
         xm = x.copy()
         xm[n:] += shift
-        return veh.rhs(xm, eta_of(tt), speed) + extra
+        return veh.rhs(xm, eta_of(tt), speed) + extra + in_curve(tt, x, xm)
 
-    def linearise(tt, x):
+    def linearise(tt, x):  # the W-method's Jacobian: the vehicle's (its suspension laws at q)
         shift, extra = frame(tt)
         xm = x.copy()
         xm[n:] += shift
         f, J, _ = veh.linearise(xm, eta_of(tt), speed)
         tau = 1e-4
         f_t = (rhs(tt + tau, x) - rhs(tt, x)) / tau
-        return f + extra, J, f_t
+        return f + extra + in_curve(tt, x, xm), J, f_t
 
     steps = int(round(duration / dt))
     t = np.arange(steps + 1) * dt
