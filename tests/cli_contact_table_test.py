@@ -255,7 +255,8 @@ def test_the_command_and_the_function_build_one_vehicle_from_a_table(tmp_path, c
     add_vehicle_options(parser)
     argv = ["--contact-table", str(path), "--shear-modulus", f"{G!r}Pa", "--coefficient-variation", variation]
     command = nonlinear_vehicle(parser.parse_args([*argv, "--creep", "linear", "--flange", "off"]), m, p)
-    assert "f11, f22, f23" in capsys.readouterr().err
+    note = capsys.readouterr().err
+    assert "f11, f22, f23 computed: G a b c11" in note and ("at y = 0, constant" in note) == (variation == "constant")
     if variation == "constant":
         function = vehicle(m, p, contact_table=path, shear_modulus=G, coefficient_variation="constant")
     else:

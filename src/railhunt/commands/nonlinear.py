@@ -100,7 +100,12 @@ def _provenance_notes(table, variation: str) -> None:
     for column, where in table.provenance.items():
         if where != "file":
             if column in ("f11", "f22", "f23") and variation == "constant":
-                where = "model: constant (--coefficient-variation constant)"
+                where = (
+                    "model: constant (--coefficient-variation constant)"
+                    if table.coefficients is None
+                    else "computed: G a b c11, G a b c22, G (a b)^1.5 c23 at y = 0, constant "
+                    "(--coefficient-variation constant)"
+                )
             origin.setdefault(where, []).append(column)
     for where, columns in origin.items():
         print(f"railhunt: note: {table.name}: {', '.join(columns)} {where}", file=sys.stderr)
