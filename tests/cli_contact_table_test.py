@@ -172,7 +172,7 @@ def test_the_ellipse_columns_get_their_normal_force_and_coefficients(tmp_path, c
         (["--mirror-wheel"], "--mirror-wheel: describes a wheel/rail pair"),
         (["--y-max", "5mm"], "--y-max: describes a wheel/rail pair"),
         (["--shear-modulus", "80GPa"], "--shear-modulus: the contact table has no ellipse"),
-        (["--half-gauge=-1m"], "--half-gauge must be a positive length"),
+        (["--half-gauge=-1m"], "--half-gauge -1 m is outside (0.15, 1.5] m"),
     ],
 )
 def test_options_of_the_profiles_are_refused_with_a_table(tmp_path, capsys, extra, culprit):

@@ -151,11 +151,7 @@ def run_table(args) -> int:
     from railhunt.contact.tablefile import file_columns, read_contact_table
 
     refuse_profile_options(args, "--contact-table")
-    e = args.half_gauge
-    if e is not None and not (math.isfinite(e) and e > 0):
-        raise RailhuntError(
-            f"--half-gauge must be a positive length (half the distance of the contact points), got {e:g} m"
-        )
+    e = args.half_gauge  # checked against the limits table's half-gauge row before the command runs
     table = read_contact_table(
         args.contact_table,
         half_gauge=e,
