@@ -197,12 +197,17 @@ def _path(args, veh, disturb):
         progress=progress,
         simulation={"method": args.integrator},
         # where the hunting is no periodic orbit, stepped simulations measure it (the definition's lower speed)
-        hunting={"floor": args.floor, "method": args.integrator, "progress": _step_progress},
+        hunting={"floor": args.floor, "method": args.integrator, "progress": _walk_progress},
     )
 
 
 def _ramp_progress(done, total, v):
     print(f"railhunt: ramp: {done}/{total}, {v:.2f} m/s", file=sys.stderr, flush=True)
+
+
+def _walk_progress(v, hunting, amplitude):
+    state = "hunting" if hunting else "lost"
+    print(f"railhunt: hunting walk: {v:.3f} m/s, {state}, {amplitude * 1e3:.3f} mm", file=sys.stderr, flush=True)
 
 
 def _step_progress(done, total):
@@ -285,6 +290,11 @@ def _cmd_critical(args) -> int:
             print(
                 f"  lowest sustained hunting: {nl:.3f} m/s ({result.critical_kind}), amplitude "
                 f"{result.critical_amplitude * 1e3:.3f} mm"
+            )
+        if result.small_cycle_speed is not None:
+            print(
+                f"  small cycle (the branch from the Hopf point, apart from the hunting): stable down to "
+                f"{result.small_cycle_speed:.3f} m/s, amplitude {result.small_cycle_amplitude * 1e3:.3f} mm"
             )
     print(
         f"  nonlinear critical speed ({args.method}): {nl:.2f} m/s ({nl * 3.6:.0f} km/h)" if nl else "  nonlinear: none"

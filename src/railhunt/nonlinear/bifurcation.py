@@ -113,6 +113,12 @@ class NonlinearCriticalSpeed:
     neimark_sacker : tuple of float
         Path following: speeds of the Neimark-Sacker points (a complex pair of multipliers crossing
         the unit circle: a torus is born), m/s.
+    small_cycle_speed : float or None
+        Path following, where the hunting motion is apart from the branch born at the Hopf point (on
+        S1002/60E1, a cycle inside the contact point's jump across the tread): the lowest speed of a
+        stable orbit on that branch, m/s, reported beside the nonlinear critical speed, not as it.
+    small_cycle_amplitude : float or None
+        The leading wheelset's amplitude there, m.
     """
 
     method: str
@@ -128,6 +134,8 @@ class NonlinearCriticalSpeed:
     critical_kind: str | None = None  # "periodic" | "quasi-periodic" (path following)
     periodic_critical_speed: float | None = None
     neimark_sacker: tuple[float, ...] = ()
+    small_cycle_speed: float | None = None
+    small_cycle_amplitude: float | None = None
 
     def __repr__(self) -> str:
         return display.nonlinear_text(self)

@@ -30,6 +30,7 @@ import numpy as np
 from railhunt.errors import RailhuntError
 from railhunt.nonlinear.bifurcation import CyclePoint, NonlinearCriticalSpeed, hopf_speed, initial_state, run_settings
 from railhunt.nonlinear.deceleration import ramp
+from railhunt.nonlinear.hunting import walk
 from railhunt.nonlinear.limitcycle import limit_cycle, poincare_section
 from railhunt.nonlinear.stepping import continuation
 
@@ -45,13 +46,37 @@ def _simulated_cycle(vehicle, v, disturbance, options):
     return section if section.period else None
 
 
-def _lowest_hunting(check):
-    """The stepped continuation's lowest speed with hunting and its amplitude (vmin where it persists)."""
-    cycles = [b for b in check.branches if b.branch == "limit cycle"]
-    if not cycles:
-        return None, None
-    low = min(cycles, key=lambda b: b.speed)
-    return (check.nonlinear_critical_speed or low.speed), low.amplitude
+def _pick(d, w, sim, resolution):
+    """The hunting's critical speed, amplitude and kind, and the small cycle beside it (see :func:`path`)."""
+    from railhunt.nonlinear.diagram import lowest_stable
+
+    hopf = ([o for o in d.orbits if o.branch == "hopf"], [e for e in d.events if e.branch == "hopf"])
+    other = ([o for o in d.orbits if o.branch != "hopf"], [e for e in d.events if e.branch != "hopf"])
+    hv, ha = lowest_stable(*hopf)
+    ov, oa = lowest_stable(*other)
+    low = None if w is None or w.lowest is None else w.lowest
+    if sim is None or (not other[0] and low is None):  # no hunting apart from the branch from the Hopf point
+        return {"speed": d.critical_speed, "amplitude": d.critical_amplitude, "kind": "periodic", "notes": [],
+                "small_cycle": None}  # fmt: skip
+    notes, small = [], None
+    if ov is not None and (low is None or ov <= low + resolution):
+        speed, amplitude, kind = ov, oa, "periodic"
+    elif low is not None:
+        speed, amplitude, kind = low, w.section.amplitude, w.kind
+        notes.append(
+            f"hunting persists down to {low:.3f} m/s by constant-speed simulations ({kind}, "
+            f"{1e3 * amplitude:.2f} mm), "
+            + (f"below the periodic hunting orbits' {ov:.3f} m/s" if ov else "no stable periodic hunting orbit found")
+        )
+    else:
+        speed, amplitude, kind = hv, ha, "periodic"
+    if hv is not None and speed != hv:
+        small = {"speed": hv, "amplitude": ha}
+        notes.append(
+            f"the branch from the Hopf point (the small cycle, {1e3 * ha:.3f} mm) is stable down to {hv:.3f} m/s, "
+            "apart from the hunting: reported beside it (small_cycle), not as the nonlinear critical speed"
+        )
+    return {"speed": speed, "amplitude": amplitude, "kind": kind, "notes": notes, "small_cycle": small}
 
 
 def path(
@@ -93,9 +118,9 @@ def path(
     simulation : dict, optional
         Keyword arguments of :func:`~railhunt.nonlinear.limitcycle.limit_cycle` for the simulated start.
     hunting : dict, optional
-        Keyword arguments of :func:`~railhunt.nonlinear.stepping.continuation` (``floor``, ``method``),
-        which measures the hunting motion where it is not periodic (see Returns); ``{"off": True}``
-        skips that measurement.
+        Keyword arguments of :func:`~railhunt.nonlinear.hunting.walk` (``floor``, ``refine``, ``window``,
+        ``duration``, ``method``, ``progress``), which follows the hunting motion down in speed where
+        it is not periodic (see Notes); ``{"off": True}`` skips it.
 
     Returns
     -------
@@ -104,20 +129,32 @@ def path(
         multipliers, ``branch`` "hopf", "cycle" or "cycle up"), the centred running and, where the
         hunting was measured by stepped simulations, its points (``branch`` "quasi-periodic");
         ``folds``, ``events``, ``hopf_criticality``, ``critical_amplitude``, ``critical_kind``,
-        ``periodic_critical_speed``, ``neimark_sacker``.
+        ``periodic_critical_speed``, ``neimark_sacker``, ``small_cycle_speed``, ``small_cycle_amplitude``;
+        ``settings["hunting_walk"]`` the walk's record.
 
     Notes
     -----
     The definition: the lowest speed at which a stable periodic solution exists on a branch connected
     to the hunting mode. Beyond a Neimark-Sacker point of the hunting orbit the stable periodic
     branch ends, and a quasi-periodic hunting motion (a torus around the now unstable orbit) may
-    persist below it. The engineer signs for the lowest speed at which sustained hunting exists, so
-    where the hunting motion simulated at ``vmax`` is quasi-periodic (:class:`~railhunt.nonlinear.limitcycle.Section`)
-    or the hunting orbit is not found, the stepped continuation from ``vmax`` measures
-    the hunting; if it finds hunting below the periodic branches' number (by more than its
-    bisection's resolution, ``step / 2**refine``), that lower speed is the nonlinear critical speed,
-    ``critical_kind`` "quasi-periodic", and the periodic number is kept as ``periodic_critical_speed``.
-    Otherwise ``critical_kind`` is "periodic".
+    persist below it. The engineer signs for the lowest speed at which sustained hunting exists:
+
+    1. The hunting motion is the one simulated at ``vmax`` from ``disturbance``. Where it lies on the
+       branch from the Hopf point (or there is none), that branch is the hunting branch and the
+       critical speed its lowest stable orbit (``critical_kind`` "periodic").
+    2. Where it is apart from that branch, it is the hunting: if it is a periodic orbit, the branch
+       through it gives the number; if it is quasi-periodic (:class:`~railhunt.nonlinear.limitcycle.Section`)
+       or the shooting does not converge to it, :func:`~railhunt.nonlinear.hunting.walk` follows it
+       down by constant-speed simulations (``hunting``: ``floor``, ``refine``, ``window``, ``duration``) to the
+       speed at which it is lost, and a branch ``hunting`` is started from the motion at its lowest
+       speed. The lowest stable orbit of the hunting branches is the critical speed ("periodic")
+       unless the simulated hunting persists lower by more than the walk's resolution
+       (``step / 2**refine``); then that lower speed is, with the section's kind there
+       (``critical_kind`` "quasi-periodic" where the motion is no periodic orbit).
+    3. The branch from the Hopf point, where it is apart from the hunting (on S1002/60E1 the small
+       cycle inside the contact point's jump across the tread), is reported beside it:
+       ``small_cycle_speed`` and ``small_cycle_amplitude``; ``periodic_critical_speed`` is the lowest
+       stable periodic orbit of all branches.
     """
     from railhunt.nonlinear.diagram import combine, diagram
     from railhunt.nonlinear.pathfollow import hopf_point
@@ -157,43 +194,26 @@ def path(
             f"the hunting motion simulated at {vmax:g} m/s ({1e3 * sim.amplitude:.2f} mm) is not a periodic orbit "
             "the shooting converges to"
         )
-    periodic, amplitude, kind, extra = d.critical_speed, d.critical_amplitude, "periodic", ()
-    reported = periodic
     hunting = dict(hunting or {})
     quasi = sim is not None and (settings["hunting_not_periodic"] or sim.kind != "periodic")
+    extra, w = (), None
     if quasi and not hunting.pop("off", False):
-        check = continuation(vehicle, vmin, vmax, step, disturbance=disturbance, **hunting)
-        low, low_amp = _lowest_hunting(check)
+        w = walk(vehicle, vmin, vmax, step, disturbance=disturbance, **hunting)
+        settings["hunting_walk"] = w.to_dict()
         extra = tuple(
-            CyclePoint(b.speed, b.amplitude, b.period, True, "quasi-periodic", b.amplitudes, b.settled)
-            for b in check.branches
-            if b.branch == "limit cycle"
+            CyclePoint(p.speed, p.amplitude, p.period, True, "quasi-periodic", p.amplitudes, p.settled)
+            for p in w.points
         )
-        # below the periodic number by more than the stepping's resolution (its bisection's last interval):
-        # a lower speed within it is the same fold seen by simulation
-        resolution = step / 2 ** check.settings.get("refine", 4)
-        if low is not None and (periodic is None or low < periodic - resolution):
-            # the hunting near its lowest speed may be periodic where it is not at vmax: a branch from there
-            v2 = min(float(vmax), low + 4 * resolution)
-            sim2 = _simulated_cycle(vehicle, v2, disturbance, simulation or {})
-            if sim2 is not None:
-                settings["hunting_restart"] = sim2.to_dict()
-                try:
-                    cyc = (sim2.centre, sim2.period, v2)
-                    d = combine(d, diagram(system, vmin, vmax, cycle=cyc, follow_hopf=False, label="hunting", **kw))
-                    periodic, amplitude = d.critical_speed, d.critical_amplitude
-                    reported = periodic
-                except RailhuntError as exc:
-                    notes.append(f"{exc}: no periodic hunting orbit found near the lowest hunting speed")
-        c = check.comparison(NonlinearCriticalSpeed("path", d.hopf_speed, periodic))
-        settings["against"] = c or {"method": "continuation", "speed": low, "reference_method": "path"}
-        if low is not None and (periodic is None or low < periodic - resolution):
-            notes.append(
-                f"hunting persists down to {low:.2f} m/s by stepped simulations (not a periodic orbit), below "
-                + ("the periodic branches' " + f"{periodic:.2f} m/s" if periodic else "any stable periodic orbit")
-                + ": that lower speed is the nonlinear critical speed"
-            )
-            kind, amplitude, reported = "quasi-periodic", low_amp, low
+        if w.section is not None and w.section.period:
+            try:
+                cyc = (w.section.centre, w.section.period, w.lowest)
+                d = combine(d, diagram(system, vmin, vmax, cycle=cyc, follow_hopf=False, label="hunting", **kw))
+            except RailhuntError as exc:
+                notes.append(f"{exc}: no periodic hunting orbit found at the lowest hunting speed {w.lowest:g} m/s")
+    pick = _pick(d, w, sim, step / 2 ** (hunting.get("refine", 4)))
+    reported, amplitude, kind = pick["speed"], pick["amplitude"], pick["kind"]
+    notes += pick["notes"]
+    small = pick["small_cycle"] or {}
     if notes:
         settings["note"] = "; ".join(notes)
     points = tuple(
@@ -231,6 +251,8 @@ def path(
         tuple(e.to_dict() for e in d.events),
         amplitude,
         kind if reported is not None else None,
-        periodic,
+        d.critical_speed,
         tuple(sorted(e.speed for e in d.events if e.kind == "Neimark-Sacker")),
+        small.get("speed"),
+        small.get("amplitude"),
     )

@@ -20,7 +20,7 @@ from railhunt.nonlinear.folds import Event
 from railhunt.nonlinear.orbit import Orbit, branch_tangent, orbit_from, scales, solve_cycle, solve_orbit
 from railhunt.nonlinear.pathfollow import follow, hopf_point
 
-__all__ = ["Diagram", "diagram", "combine", "hopf_start", "cycle_start"]
+__all__ = ["Diagram", "diagram", "combine", "hopf_start", "cycle_start", "lowest_stable"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -216,8 +216,22 @@ def _on(branch, o: Orbit, rel: float = 0.02) -> bool:
     return False
 
 
-def _critical(orbits, events):
-    """The lowest speed with a stable orbit, and its amplitude; a bifurcation at that end replaces it."""
+def lowest_stable(orbits, events):
+    """The lowest speed with a stable orbit, and its amplitude; a bifurcation at that end replaces it.
+
+    Parameters
+    ----------
+    orbits : sequence of Orbit
+        The orbits of one or more branches.
+    events : sequence of Event
+        Their folds, period doublings and Neimark-Sacker points.
+
+    Returns
+    -------
+    speed, amplitude : float or None
+        The lowest stable orbit's speed (or the fold or Neimark-Sacker point that ends its stretch,
+        just below it on its branch) and its amplitude; None without a stable orbit.
+    """
     stable = [o for o in orbits if o.stable]
     if not stable:
         return None, None
@@ -322,7 +336,7 @@ def diagram(
             notes.append(
                 f"the {e.branch} branch stopped at {e.speed:.6g}, amplitude {e.amplitude:.3g}: a non-smooth point"
             )
-    v_c, a_c = _critical(orbits, events)
+    v_c, a_c = lowest_stable(orbits, events)
     if v_c is not None and v_c <= vmin + 1e-9 * max(1.0, abs(vmin)):
         notes.append(f"a stable cycle persists down to {vmin:g}: the critical speed is below the range")
     return Diagram(
@@ -352,7 +366,7 @@ def combine(first: Diagram, second: Diagram) -> Diagram:
     Diagram
     """
     orbits, events = first.orbits + second.orbits, first.events + second.events
-    v_c, a_c = _critical(orbits, events)
+    v_c, a_c = lowest_stable(orbits, events)
     notes = first.notes + tuple(n for n in second.notes if n not in first.notes)
     return Diagram(
         first.hopf_speed, first.hopf_period, first.hopf_criticality, first.curvature, orbits, events, v_c, a_c,

@@ -1,0 +1,204 @@
+"""The hunting motion followed down in speed by constant-speed simulations, where it is not a periodic orbit.
+
+On S1002/60E1 the hunting of coach17 at high speed (the leading bogie in flange contact) is a torus
+or an irregular motion, not a periodic orbit the shooting converges to, and its amplitude wanders by a
+factor of two within a few seconds. :func:`walk` follows it down from ``vmax`` in steps of ``step``,
+each speed started from the last state of the one above (the motion an engineer sees when a test
+train slows down in steps), and bisects the speed at which it is lost. Unlike the settling of
+:func:`~railhunt.nonlinear.limitcycle.limit_cycle` (two windows within 2 %, or three falling windows
+whose Aitken extrapolation is near zero), a wandering amplitude never counts as a decay here: the
+motion is lost only when a window's amplitude falls below ``floor`` within a 60 s constant-speed run
+(:func:`settle`).
+
+Each hunting speed is cut by a Poincare section (:func:`~railhunt.nonlinear.limitcycle.poincare_section`)
+that says whether it is periodic or quasi-periodic there; :func:`~railhunt.nonlinear.critical.path`
+starts the hunting branch of the path following from the lowest one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from railhunt.nonlinear.bifurcation import CyclePoint, initial_state
+from railhunt.nonlinear.limitcycle import Section, poincare_section
+from railhunt.nonlinear.simulate import integrate
+from railhunt.response.track import FlatTrack
+
+__all__ = ["Walk", "settle", "walk"]
+
+
+@dataclass(frozen=True, eq=False)
+class Walk:
+    """The hunting motion followed down in speed.
+
+    Attributes
+    ----------
+    points : tuple of CyclePoint
+        The hunting motion at each speed where it persists (``branch`` "quasi-periodic" or "periodic"
+        by its section), highest speed first.
+    lowest : float or None
+        The lowest speed at which the hunting persists, m/s (None if there is none at ``vmax``).
+    lost : float or None
+        The highest speed below ``lowest`` at which it was lost, m/s (None if it persists to ``vmin``).
+    section : Section or None
+        The Poincare section of the motion at ``lowest``.
+    state : numpy.ndarray or None
+        The last state of the motion at ``lowest`` (on the hunting motion).
+    settings : dict
+        ``vmin``, ``vmax``, ``step``, ``refine``, ``floor``, ``window``, ``duration`` (SI).
+    """
+
+    points: tuple[CyclePoint, ...]
+    lowest: float | None
+    lost: float | None
+    section: Section | None
+    state: np.ndarray | None
+    settings: dict
+
+    @property
+    def kind(self) -> str | None:
+        """The kind of the motion at ``lowest``: ``"periodic"`` or ``"quasi-periodic"`` (None without one)."""
+        return None if self.section is None else self.section.kind
+
+    def to_dict(self) -> dict:
+        """``lowest``, ``lost``, ``kind``, the points and the section at ``lowest``, JSON-ready."""
+        return {
+            "lowest": self.lowest,
+            "lost": self.lost,
+            "kind": self.kind,
+            "section": None if self.section is None else self.section.to_dict(),
+            "points": [p.to_dict() for p in self.points],
+            "settings": dict(self.settings),
+        }
+
+
+def settle(
+    vehicle, v: float, x0, *, floor: float = 2e-4, window: float = 5.0, duration: float = 60.0, method="ROS34PW2"
+):
+    """Run at ``v`` from ``x0`` window by window: whether the hunting motion persists, and the last state.
+
+    The criterion is that of a constant-speed test run of ``duration`` s (issue 23: 60 s): the motion is
+    lost when a window's amplitude of the leading wheelset (half its peak-to-peak) falls below ``floor``
+    (the motion has left the hunting for the centred running or a cycle smaller than ``floor``); it
+    persists when it is still above ``floor`` after ``duration``. Near the
+    speed at which the hunting ends the decay is slow (the ghost of a saddle-node), so a run ends
+    early as hunting only when its last three windows agree within 1 % (settled) or its last window
+    is within 10 % of the largest before it (no decay).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The nonlinear vehicle.
+    v : float
+        Speed, m/s.
+    x0 : numpy.ndarray
+        The initial state.
+    floor : float
+        A window whose amplitude is below this is no hunting, m.
+    window : float
+        Length of a window, s.
+    duration : float
+        Longest run, s.
+    method : str
+        The integrator.
+
+    Returns
+    -------
+    hunting : bool
+    amplitudes : list of float
+        Every window's amplitude of the leading wheelset, m.
+    state : numpy.ndarray
+        The last state.
+    """
+    x, amps = np.asarray(x0, float), []
+    for _ in range(max(1, int(round(duration / window)))):
+        r = integrate(vehicle, v, FlatTrack(), window, 2e-3, x0=x, method=method)
+        x = r.state[-1]
+        amps.append(0.5 * float(np.ptp(r.wheelrail["u"][:, 0])))
+        if amps[-1] < floor:
+            return False, amps, x
+        if len(amps) >= 3:
+            last = amps[-3:]
+            if max(last) - min(last) <= 0.01 * max(last) or amps[-1] >= 0.9 * max(amps[:-1]):
+                return True, amps, x
+    return True, amps, x
+
+
+def walk(
+    vehicle,
+    vmin: float,
+    vmax: float,
+    step: float,
+    *,
+    disturbance: dict | None = None,
+    refine: int = 4,
+    floor: float = 2e-4,
+    window: float = 5.0,
+    duration: float = 60.0,
+    method: str = "ROS34PW2",
+    progress=None,
+) -> Walk:
+    """Follow the hunting motion from ``vmax`` down in steps of ``step`` and bisect where it is lost.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The nonlinear vehicle.
+    vmin, vmax, step : float
+        Speed range and step, m/s.
+    disturbance : dict, optional
+        Initial displacements at ``vmax`` (default 6 mm of the leading wheelset).
+    refine : int
+        Bisection steps where the motion is lost (resolution ``step / 2**refine``).
+    floor, window, duration, method
+        As for :func:`settle`.
+    progress : callable, optional
+        ``progress(speed, hunting, amplitude)`` after each run.
+
+    Returns
+    -------
+    Walk
+    """
+    opts = {"floor": floor, "window": window, "duration": duration, "method": method}
+    x = initial_state(vehicle, disturbance)
+    points, last, lost = [], None, None
+
+    def run(v, x0):
+        hunting, amps, x1 = settle(vehicle, v, x0, **opts)
+        if progress:
+            progress(v, hunting, amps[-1])
+        return hunting, amps, x1
+
+    for v in np.arange(vmax, vmin - 0.5 * step, -step):
+        hunting, amps, x_new = run(float(v), x if last is None else last[1])
+        if not hunting:
+            if last is None:
+                break
+            lo, hi = float(v), last[0]
+            for _ in range(refine):
+                mid = 0.5 * (lo + hi)
+                ok, amps, x_mid = run(mid, last[1])
+                if ok:
+                    points.append(CyclePoint(mid, amps[-1], None, True, "hunting", (), True))
+                    hi, last = mid, (mid, x_mid)
+                else:
+                    lo = mid
+            lost = lo
+            break
+        points.append(CyclePoint(float(v), amps[-1], None, True, "hunting", (), True))
+        last = (float(v), x_new)
+    section = state = None
+    if last is not None:
+        section = poincare_section(vehicle, last[0], last[1], method=method)
+        state = last[1]
+    settings = {"vmin": vmin, "vmax": vmax, "step": step, "refine": refine, **opts}
+    return Walk(
+        tuple(sorted(points, key=lambda p: -p.speed)),
+        None if last is None else last[0],
+        lost,
+        section,
+        state,
+        settings,
+    )
