@@ -8,7 +8,9 @@ Each case runs the command a user runs, in a subprocess, with its defaults unles
 point and from the cycle simulated at --vmax, folds to 1e-3 m/s, stable and unstable branches) and
 ``railhunt nonlinear critical-speed --method continuation|ramp --json`` for the brute-force
 methods (the stepped continuation finds stable cycles only). It reports the wall time, the Hopf
-speed and criticality, the folds, the nonlinear critical speed and which branches the path found.
+speed and criticality, the folds, the nonlinear critical speed (with its kind and amplitude), the
+small cycle beside it (the branch from the Hopf point where it is apart from the hunting) and which
+branches the path found.
 ``--rate`` is the ramp's deceleration (0.05 m/s^2, the issue's cross-check).
 
 ``make bench`` calls :func:`bench_rows` (path and continuation on S1002/60E1, a few minutes), which
@@ -53,6 +55,10 @@ def run(contact: str, law: str, method: str, rate: float, extra: list[str]) -> d
         "folds": d.get("folds"),
         "critical": d.get("nonlinear_critical_speed"),
         "amplitude": d.get("critical_amplitude"),
+        "kind": d.get("critical_kind"),
+        "neimark_sacker": d.get("neimark_sacker"),
+        "small_cycle": d.get("small_cycle_speed"),
+        "small_cycle_amplitude": d.get("small_cycle_amplitude"),
         "branches": found,
         "note": d.get("settings", {}).get("note"),
     }
@@ -82,6 +88,10 @@ def bench_rows(t_eig: float, contact: str = "S1002/60E1", law: str = "she") -> l
             print(f"  {what:<48} failed: {r['error']}")
             continue
         crit = f"{r['critical']:.3f} m/s" if r["critical"] else "none"
+        if method == "path" and r.get("kind"):
+            crit += f" ({r['kind']}, {1e3 * r['amplitude']:.2f} mm)"
+        if method == "path" and r.get("small_cycle"):
+            crit += f", small cycle {r['small_cycle']:.3f} m/s ({1e3 * r['small_cycle_amplitude']:.3f} mm)"
         found = f", branches {'+'.join(r['branches']) or 'none'}" if method == "path" else ""
         folds = f", folds {', '.join(f'{v:.3f}' for v in r['folds'] or []) or 'none'}" if method == "path" else ""
         print(f"  {what:<48} {r['seconds']:8.1f} s   {r['seconds'] / t_eig:10.3g} x eig  critical {crit}{folds}{found}")

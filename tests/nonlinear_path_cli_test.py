@@ -106,18 +106,21 @@ def test_comparison_sides():
     assert NonlinearCriticalSpeed("ramp", 20.5, None).comparison(ref) is None
 
 
-def _quasi_periodic_run(monkeypatch, stepped_speed, restart=None):
-    """path() on coach17 (conical) with the simulation, the diagram and the stepping replaced by fakes:
-    a quasi-periodic hunting motion at vmax, a diagram whose lowest stable periodic orbit is at 19.4 m/s
-    with a Neimark-Sacker point at 19.6 m/s, and stepped simulations that hunt down to ``stepped_speed``;
-    the branch started near that speed fails, or is the diagram ``restart``."""
+def _quasi_periodic_run(monkeypatch, lowest, restart=None):
+    """path() on coach17 (conical) with the simulation, the diagram and the walk replaced by fakes: a
+    quasi-periodic hunting motion at vmax; a branch from the Hopf point that is a small cycle (0.1 mm),
+    stable from its fold at 19.4 m/s up to a Neimark-Sacker point at 19.6 m/s; a walk of constant-speed
+    runs that hunts down to ``lowest`` (1.4 mm, quasi-periodic there); the branch started there fails,
+    or is the diagram ``restart``."""
     import sys
 
     import railhunt
     import railhunt.nonlinear.critical as critical
     from railhunt.nonlinear.diagram import Diagram
     from railhunt.nonlinear.folds import Event
+    from railhunt.nonlinear.hunting import Walk
     from railhunt.nonlinear.limitcycle import Section
+    from railhunt.nonlinear.orbit import Orbit
     from railhunt.nonlinear.vehicle import vehicle
 
     m = railhunt.load_model("coach17")
@@ -125,15 +128,17 @@ def _quasi_periodic_run(monkeypatch, stepped_speed, restart=None):
     x = np.zeros(2 * veh.n)
     peaks = np.array([1.2e-3, 1.5e-3, 1.3e-3])  # maxima spread over 20 % of the amplitude: not periodic
     section = Section(30.0, np.array([x, x]), np.array([0.0, 0.22]), 1.5e-3, peaks)
-    events = (Event("Neimark-Sacker", 19.6, 1.2e-3, "cycle"), Event("fold", 19.4, 1.0e-3, "cycle"))
-    fake = Diagram(24.2, 0.4, "subcritical", -1.0, (), events, 19.4, 1.0e-3)
+    low = Section(lowest, np.array([x, x]), np.array([0.0, 0.22]), 1.4e-3, peaks)
+    events = (Event("Neimark-Sacker", 19.6, 1.2e-4, "hopf"), Event("fold", 19.4, 1.0e-4, "hopf"))
+    small = tuple(Orbit(v, 0.2, x, np.array([1e-4]), np.array([0.5]), 0.0, branch="hopf") for v in (19.45, 19.55))
+    fake = Diagram(24.2, 0.4, "subcritical", -1.0, small, events, 19.4, 1.0e-4)
     calls = []
-    cycles = [CyclePoint(v, 1.4e-3, 0.22, True, "limit cycle", (1.4e-3,)) for v in (30.0, 25.0, stepped_speed)]
-    stepped = NonlinearCriticalSpeed("continuation", 24.2, stepped_speed, tuple(cycles), {}, {})
+    points = tuple(CyclePoint(v, 1.4e-3, None, True, "hunting") for v in (30.0, 25.0, lowest))
+    walked = Walk(points, lowest, lowest - 0.1, low, x, {})
     monkeypatch.setattr(critical, "_simulated_cycle", lambda *a: section)
 
     def fake_diagram(*a, follow_hopf=True, **k):
-        if not follow_hopf:  # the branch from the motion simulated near the lowest hunting speed
+        if not follow_hopf:  # the branch from the motion at the lowest hunting speed
             calls.append("restart")
             if restart is None:
                 raise RailhuntError("the starting cycle does not converge to a periodic orbit")
@@ -141,42 +146,42 @@ def _quasi_periodic_run(monkeypatch, stepped_speed, restart=None):
         return fake
 
     monkeypatch.setattr(sys.modules["railhunt.nonlinear.diagram"], "diagram", fake_diagram)
-    monkeypatch.setattr(critical, "continuation", lambda *a, **k: calls.append(k) or stepped)
+    monkeypatch.setattr(critical, "walk", lambda *a, **k: calls.append(k) or walked)
     return critical.path(veh, 10.0, 30.0, 2.5, hunting={"floor": 2e-4}), calls
 
 
-def test_quasi_periodic_hunting_below_the_periodic_branches_is_the_critical_speed(monkeypatch):
-    """The definition: the lowest speed with sustained hunting. A quasi-periodic motion that the
-    stepped simulations keep below the lowest stable periodic orbit gives the lower speed, with its
-    kind, beside the periodic number and the Neimark-Sacker point."""
+def test_quasi_periodic_hunting_below_the_small_cycle_is_the_critical_speed(monkeypatch):
+    """The definition: the lowest speed with sustained hunting. A quasi-periodic motion that the walk
+    keeps down to 17 m/s gives that speed, with its kind and amplitude; the small cycle of the branch
+    from the Hopf point is reported beside it, and the Neimark-Sacker point and the fold stay listed."""
     r, calls = _quasi_periodic_run(monkeypatch, 17.0)
     assert calls == [{"disturbance": None, "floor": 2e-4}, "restart"]
     assert r.nonlinear_critical_speed == 17.0 and r.critical_kind == "quasi-periodic"
-    assert r.periodic_critical_speed == 19.4 and r.neimark_sacker == (19.6,) and r.folds == (19.4,)
     assert r.critical_amplitude == 1.4e-3
+    assert r.small_cycle_speed == 19.4 and r.small_cycle_amplitude == 1.0e-4
+    assert r.periodic_critical_speed == 19.4 and r.neimark_sacker == (19.6,) and r.folds == (19.4,)
     assert r.settings["hunting_motion"]["kind"] == "quasi-periodic"
-    assert r.settings["against"]["side"] == "below" and "hunting persists down to 17.00" in r.settings["note"]
+    assert "hunting persists down to 17.000" in r.settings["note"] and "small cycle" in r.settings["note"]
     quasi = [b for b in r.branches if b.branch == "quasi-periodic"]
     assert sorted(b.speed for b in quasi) == [17.0, 25.0, 30.0]
     d = r.to_dict()
     assert d["critical_kind"] == "quasi-periodic" and d["periodic_critical_speed"] == 19.4
     assert d["neimark_sacker"] == [19.6] and d["linear_critical_speed"] == 24.2
+    assert d["small_cycle_speed"] == 19.4 and d["settings"]["hunting_walk"]["lowest"] == 17.0
 
 
-def test_quasi_periodic_hunting_above_the_periodic_branches_leaves_the_periodic_speed(monkeypatch):
-    r, calls = _quasi_periodic_run(monkeypatch, 21.0)
-    assert len(calls) == 1  # no restart: the stepping found no hunting below the periodic fold
-    assert r.nonlinear_critical_speed == 19.4 and r.critical_kind == "periodic"
-    assert r.critical_amplitude == 1.0e-3
-    assert r.settings["against"]["side"] == "above"
-    # within the stepping's resolution (2.5 / 16 m/s) below: the same fold, the path's number stands
-    r, _ = _quasi_periodic_run(monkeypatch, 19.3)
-    assert r.nonlinear_critical_speed == 19.4 and r.critical_kind == "periodic"
+def test_the_small_cycle_below_the_hunting_does_not_replace_it(monkeypatch):
+    """The hunting is lost at 21 m/s while the small cycle (0.1 mm) lives down to 19.4 m/s: the
+    nonlinear critical speed is the hunting's 21 m/s, the small cycle beside it."""
+    r, _ = _quasi_periodic_run(monkeypatch, 21.0)
+    assert r.nonlinear_critical_speed == 21.0 and r.critical_kind == "quasi-periodic"
+    assert r.small_cycle_speed == 19.4 and r.periodic_critical_speed == 19.4
 
 
 def test_a_periodic_hunting_branch_near_the_lowest_hunting_speed_gives_the_periodic_fold(monkeypatch):
-    """The stepping hunts down to 17.0 m/s; the branch started from the motion simulated just above it is
-    periodic and stable down to its fold at 17.02 m/s: that fold is the critical speed, kind periodic."""
+    """The walk hunts down to 17.0 m/s; the branch started from the motion there is periodic and stable
+    down to its fold at 17.02 m/s (within the walk's resolution, 2.5 / 16 m/s, above its lowest speed):
+    that fold is the critical speed, kind periodic."""
     from railhunt.nonlinear.diagram import Diagram
     from railhunt.nonlinear.folds import Event
     from railhunt.nonlinear.orbit import Orbit
@@ -188,5 +193,5 @@ def test_a_periodic_hunting_branch_near_the_lowest_hunting_speed_gives_the_perio
     assert calls[-1] == "restart"
     assert r.critical_kind == "periodic" and r.nonlinear_critical_speed == pytest.approx(17.02)
     assert r.periodic_critical_speed == pytest.approx(17.02) and r.critical_amplitude == pytest.approx(0.9e-3)
-    assert sorted(r.folds) == [17.02, 19.4]
+    assert sorted(r.folds) == [17.02, 19.4] and r.small_cycle_speed == 19.4
     assert {b.branch for b in r.branches} >= {"hunting", "quasi-periodic", "centred"}

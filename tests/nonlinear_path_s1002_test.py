@@ -141,3 +141,69 @@ def test_hunting_holds_1_percent_above_the_critical_speed_and_is_lost_1_percent_
     below = _amplitude(veh, 0.99 * v, start.x0, 30.0)
     assert above > 0.8 * start.amplitude
     assert below < 0.5 * start.amplitude
+
+
+# --- the default vehicle (coefficients at the contact point, creepages at the table's r(0)), issue 23 ---
+
+#: What critical-speed runs by default (--vmin 10 --vmax 40 --step 2.5, --floor 0.2 mm).
+DEFAULT_RUN = (10.0, 40.0, 2.5)
+FLOOR = 2e-4
+
+
+def _run_from(veh, v, x0, duration=60.0):
+    """Half the peak-to-peak of the leading wheelset in each 5 s of a constant-speed run, m."""
+    r = integrate(veh, v, FlatTrack(), duration, 2e-3, x0=x0)
+    u = r.wheelrail["u"][:, 0]
+    return [0.5 * float(np.ptp(u[(r.t >= k) & (r.t < k + 5.0)])) for k in np.arange(0.0, duration, 5.0)]
+
+
+@pytest.fixture(scope="module", params=["she", "polach", "linear"])
+def default_vehicle(request):
+    """The default critical-speed (path following, with the hunting walk) on the default vehicle."""
+    from railhunt.nonlinear.critical import path
+
+    m = railhunt.load_model("coach17")
+    table = contact_table("S1002", "60E1", inclination=1 / 40)
+    veh = vehicle(m, m.parameters(), contact=table, creep=request.param, flange="geometry")
+    return request.param, veh, path(veh, *DEFAULT_RUN)
+
+
+@pytest.mark.long
+def test_default_vehicle_hunting_holds_1_percent_above_and_is_lost_1_percent_below(default_vehicle):
+    """The issue's done-when: the reported speed is the hunting's, not the small cycle's.
+
+    The motion simulated at 40 m/s (the leading bogie in flange contact) is not a periodic orbit; the
+    walk follows it down. Started on it at the lowest hunting speed, 60 s at constant speed keep it
+    (above the floor, and at least 0.8 of the start) at 1.01 x the reported speed, and lose it (below
+    the 0.2 mm floor) at 0.99 x. The branch born at the Hopf point stays inside the contact point's
+    jump across the tread (below 0.25 mm) and is reported beside it, as the small cycle.
+    """
+    _, veh, r = default_vehicle
+    v = r.nonlinear_critical_speed
+    walk = r.settings["hunting_walk"]
+    assert v is not None and walk.lowest is not None
+    assert v <= walk.lowest + 1e-9  # the walk's lowest hunting speed, or a fold of the hunting branch below it
+    assert r.critical_amplitude > 0.25e-3  # the hunting, beyond the contact-point jump
+    if r.small_cycle_speed is not None:
+        assert r.small_cycle_amplitude < 0.25e-3
+    start = max(_run_from(veh, walk.lowest, walk.state, 5.0)[-1], FLOOR)
+    above = _run_from(veh, 1.01 * v, walk.state)
+    below = _run_from(veh, 0.99 * v, walk.state)
+    assert above[-1] > FLOOR and above[-1] > 0.8 * start
+    assert below[-1] < FLOOR
+
+
+@pytest.mark.long
+def test_default_vehicle_slow_ramp_lies_at_or_below_within_3_percent(default_vehicle):
+    """A 0.05 m/s^2 ramp from 1.1 x the reported speed, on the hunting motion (10 s settled there): the
+    speed at which the leading wheelset's peaks fall below the 0.2 mm floor for good lies at or below the
+    reported speed by at most 3 % (a slow passage through the end of the hunting lags it)."""
+    from railhunt.nonlinear.deceleration import envelope, loss_speed
+
+    _, veh, r = default_vehicle
+    v, walk = r.nonlinear_critical_speed, r.settings["hunting_walk"]
+    s0 = integrate(veh, 1.1 * v, FlatTrack(), 10.0, 2e-3, x0=walk.state)
+    ramp = integrate(veh, 1.1 * v, FlatTrack(), 0.2 * v / 0.05, 2e-3, x0=s0.state[-1], deceleration=0.05)
+    lost = loss_speed(*envelope(ramp.speeds, ramp.wheelrail["u"][:, 0]), FLOOR)
+    assert lost is not None
+    assert 0.97 * v <= lost <= v

@@ -199,7 +199,7 @@ def path(
     extra, w = (), None
     if quasi and not hunting.pop("off", False):
         w = walk(vehicle, vmin, vmax, step, disturbance=disturbance, **hunting)
-        settings["hunting_walk"] = w.to_dict()
+        settings["hunting_walk"] = w  # JSON by its to_dict(); its state starts the checks on the hunting
         extra = tuple(
             CyclePoint(p.speed, p.amplitude, p.period, True, "quasi-periodic", p.amplitudes, p.settled)
             for p in w.points

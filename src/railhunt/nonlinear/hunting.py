@@ -83,9 +83,9 @@ def settle(
     lost when a window's amplitude of the leading wheelset (half its peak-to-peak) falls below ``floor``
     (the motion has left the hunting for the centred running or a cycle smaller than ``floor``); it
     persists when it is still above ``floor`` after ``duration``. Near the
-    speed at which the hunting ends the decay is slow (the ghost of a saddle-node), so a run ends
-    early as hunting only when its last three windows agree within 1 % (settled) or its last window
-    is within 10 % of the largest before it (no decay).
+    speed at which the hunting ends the decay is slow (the ghost of a saddle-node) but steady, window
+    after window, so a run ends early as hunting only when its last three windows agree within 1 %
+    (settled) or do not fall one after the other (a wandering amplitude, as of a torus, is no decay).
 
     Parameters
     ----------
@@ -120,8 +120,8 @@ def settle(
         if amps[-1] < floor:
             return False, amps, x
         if len(amps) >= 3:
-            last = amps[-3:]
-            if max(last) - min(last) <= 0.01 * max(last) or amps[-1] >= 0.9 * max(amps[:-1]):
+            a1, a2, a3 = amps[-3:]
+            if max(a1, a2, a3) - min(a1, a2, a3) <= 0.01 * a1 or not a3 < a2 < a1:  # settled, or not decaying
                 return True, amps, x
     return True, amps, x
 
