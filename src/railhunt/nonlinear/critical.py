@@ -106,9 +106,9 @@ def path(
     cycle : (numpy.ndarray, float), optional
         A state on a cycle at ``vmax`` and its period, to start a second branch from.
     simulate_start : bool
-        Without ``cycle``: simulate the hunting motion at ``vmax`` from ``disturbance`` and start a
-        second branch from its Poincare section's centre (the periodic orbit, or the unstable one
-        inside a torus) unless it lies on the branch from the Hopf point.
+        Without ``cycle``: simulate the hunting motion at ``vmax`` from ``disturbance``; a periodic one
+        starts a second branch from its Poincare section's centre unless it lies on the branch from the
+        Hopf point, a quasi-periodic one is followed down by the walk (see Notes).
     disturbance : dict, optional
         Initial displacements of that simulation (default 6 mm of the leading wheelset).
     rtol : float
@@ -156,7 +156,7 @@ def path(
        ``small_cycle_speed`` and ``small_cycle_amplitude``; ``periodic_critical_speed`` is the lowest
        stable periodic orbit of all branches.
     """
-    from railhunt.nonlinear.diagram import combine, diagram
+    from railhunt.nonlinear.diagram import Diagram, combine, diagram
     from railhunt.nonlinear.pathfollow import hopf_point
     from railhunt.nonlinear.periodic import VehicleSystem
 
@@ -174,28 +174,33 @@ def path(
         start = (np.asarray(cycle[0], float), float(cycle[1]), float(vmax))
     elif simulate_start:
         sim = _simulated_cycle(vehicle, vmax, disturbance, simulation or {})
-        if sim is not None:
+        # a quasi-periodic motion is followed down by the walk, and its branch started where it is lowest
+        if sim is not None and sim.kind == "periodic":
             start = (sim.centre, sim.period, float(vmax))
-    if hopf is None and start is None:
+    if hopf is None and start is None and sim is None:
         raise RailhuntError(
             f"the speed range {vmin:g}-{vmax:g} m/s does not contain the Hopf point and no starting cycle was found"
         )
     kw = {"dv_max": step, "v_scale": 1.0, "hopf": hopf, "rtol": rtol, "progress": progress}
-    d = diagram(system, vmin, vmax, cycle=start, **kw)
+    if hopf is None and start is None:  # only the quasi-periodic hunting: the walk starts its branch
+        d = Diagram(None, None, None, None, (), (), None, None)
+    else:
+        d = diagram(system, vmin, vmax, cycle=start, **kw)
     settings = {"vmin": vmin, "vmax": vmax, "step": step, "rtol": rtol, "labels": list(system.labels)}
     settings.update(run_settings(vehicle))
     settings["curvature"] = d.curvature
     notes = list(d.notes)
-    settings["hunting_not_periodic"] = bool(sim is not None and any("does not converge" in n for n in notes))
+    failed = any("does not converge" in n for n in notes)
+    settings["hunting_not_periodic"] = bool(sim is not None and (sim.kind != "periodic" or failed))
     if sim is not None:
         settings["hunting_motion"] = sim.to_dict()
     if settings["hunting_not_periodic"]:
         notes.append(
-            f"the hunting motion simulated at {vmax:g} m/s ({1e3 * sim.amplitude:.2f} mm) is not a periodic orbit "
-            "the shooting converges to"
+            f"the hunting motion simulated at {vmax:g} m/s ({1e3 * sim.amplitude:.2f} mm) is "
+            + ("quasi-periodic" if sim.kind != "periodic" else "not a periodic orbit the shooting converges to")
         )
     hunting = dict(hunting or {})
-    quasi = sim is not None and (settings["hunting_not_periodic"] or sim.kind != "periodic")
+    quasi = settings["hunting_not_periodic"]
     extra, w = (), None
     if quasi and not hunting.pop("off", False):
         w = walk(vehicle, vmin, vmax, step, disturbance=disturbance, **hunting)
