@@ -49,7 +49,8 @@ FRF_FACTOR = 0.8
 #: The simulated comfort signal: floor over bogie 2 at FRF_FACTOR x the critical speed, ERRI low, seed 0.
 SIGNAL = {"point": "floor over bogie 2", "track": "erri-low", "duration": 60.0, "warmup": 150.0, "seed": 0}
 #: The bifurcation diagrams: contact -> (vmin, vmax, largest speed step), m/s; the branch from the Hopf point
-#: (on S1002/60E1 the hunting motion simulated at vmax is not a periodic orbit the shooting converges to).
+#: (on S1002/60E1 the hunting motion is quasi-periodic: following it down by constant-speed runs, as
+#: ``critical-speed`` does, takes about 5 minutes more, so the report shows the small cycle alone).
 BIFURCATION = {"conical": (20.0, 26.0, 1.0), "S1002/60E1": (30.0, 40.0, 2.5)}
 
 
@@ -315,8 +316,11 @@ def bifurcation_section(diagrams: dict) -> dict:
         "from the Hopf point (railhunt.nonlinear.critical.path: single shooting with the monodromy matrix, "
         "pseudo-arclength continuation, Floquet multipliers, folds by Brent's method). The nonlinear critical "
         "speed is the lowest speed of a stable periodic orbit on the branch. On S1002/60E1 the branch is the "
-        "small cycle (below 0.25 mm, inside the contact-point jump of the table); the hunting motion of the "
-        "leading bogie at higher amplitude is quasi-periodic there and is not on it."
+        "small cycle (below 0.25 mm, inside the contact-point jump of the table), and the number in its row "
+        "is the small cycle's, not the hunting's: the hunting motion of the leading bogie at higher amplitude "
+        "is quasi-periodic there and is not on it. `railhunt nonlinear critical-speed --wheel S1002 --rail "
+        "60E1` follows that hunting down by constant-speed runs (about 5 minutes more, left out of the report) "
+        "and reports its lowest speed as the nonlinear critical speed, the small cycle beside it."
     )
     return {
         "title": "Nonlinear hunting: the bifurcation diagram by path following",
