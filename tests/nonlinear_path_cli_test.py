@@ -195,3 +195,31 @@ def test_a_periodic_hunting_branch_near_the_lowest_hunting_speed_gives_the_perio
     assert r.periodic_critical_speed == pytest.approx(17.02) and r.critical_amplitude == pytest.approx(0.9e-3)
     assert sorted(r.folds) == [17.02, 19.4] and r.small_cycle_speed == 19.4
     assert {b.branch for b in r.branches} >= {"hunting", "quasi-periodic", "centred"}
+
+
+def test_a_run_that_leaves_the_track_at_vmax_leaves_the_branch_from_the_hopf_point(monkeypatch):
+    """With linear creep the motion above the Hopf point grows until the vehicle leaves the track: no
+    bounded hunting at vmax. The path following then reports the branch from the Hopf point alone, with
+    a note, instead of failing."""
+    import sys
+
+    import railhunt
+    import railhunt.nonlinear.critical as critical
+    from railhunt.nonlinear.diagram import Diagram
+    from railhunt.nonlinear.orbit import Orbit
+    from railhunt.nonlinear.vehicle import vehicle
+
+    m = railhunt.load_model("coach17")
+    veh = vehicle(m, m.parameters())
+    x = np.zeros(2 * veh.n)
+    orbits = tuple(Orbit(v, 0.2, x, np.array([1e-3]), np.array([0.5]), 0.0, branch="hopf") for v in (23.9, 24.1))
+    fake = Diagram(24.2, 0.4, "subcritical", -1.0, orbits, (), 23.9, 1e-3)
+
+    def leaves(*a, **k):
+        raise RailhuntError("the nonlinear run diverged at t = 0.6 s (30 m/s): psi2 = -1.27 rad is beyond 1 rad")
+
+    monkeypatch.setattr(critical, "limit_cycle", leaves)
+    monkeypatch.setattr(sys.modules["railhunt.nonlinear.diagram"], "diagram", lambda *a, **k: fake)
+    r = critical.path(veh, 10.0, 30.0, 2.5)
+    assert r.nonlinear_critical_speed == 23.9 and r.critical_kind == "periodic" and r.small_cycle_speed is None
+    assert "no bounded hunting at 30 m/s" in r.settings["note"] and "hunting_walk" not in r.settings

@@ -180,7 +180,8 @@ def polach(
         sy_c = np.where(np.abs(sy_c) <= np.abs(xi_y), sy_c, xi_y)
         gy = f22 * xi_y
     else:
-        sy_c = xi_y + np.divide(f23 * phi, f22)
+        num = f23 * phi  # an unloaded wheel (N = 0, so f22 = 0 with the point coefficients) has no spin creepage
+        sy_c = xi_y + np.divide(num, f22, out=np.zeros(np.broadcast(num, f22).shape), where=f22 != 0)
         gy = f22 * sy_c
     linear = np.hypot(gx, gy)  # = f s of Polach, f the coefficient along the creepage
     mu_eff = mu

@@ -38,8 +38,14 @@ __all__ = ["CyclePoint", "NonlinearCriticalSpeed", "hopf_speed", "limit_cycle", 
 
 
 def _simulated_cycle(vehicle, v, disturbance, options):
-    """The hunting motion simulated at ``v`` from the disturbance, cut by a Poincare section; None if it dies out."""
-    point, x = limit_cycle(vehicle, v, initial_state(vehicle, disturbance), **options)
+    """The hunting motion simulated at ``v`` from the disturbance, cut by a Poincare section; None if it dies
+    out, the run's message if it leaves the track (an unbounded motion, as with linear creep)."""
+    try:
+        point, x = limit_cycle(vehicle, v, initial_state(vehicle, disturbance), **options)
+    except RailhuntError as exc:
+        if "diverged" not in str(exc):
+            raise
+        return str(exc)
     if point.branch != "limit cycle" or not point.period:
         return None
     section = poincare_section(vehicle, v, x, method=options.get("method", "ROS34PW2"))
@@ -169,11 +175,13 @@ def path(
         raise RailhuntError(f"step {step:g} m/s is larger than the range {vmax - vmin:g} m/s")
     system = VehicleSystem(vehicle)
     hopf = hopf_point(system, vmin, vmax, step=min(0.25, step))
-    start = sim = None
+    start = sim = diverged = None
     if cycle is not None:
         start = (np.asarray(cycle[0], float), float(cycle[1]), float(vmax))
     elif simulate_start:
         sim = _simulated_cycle(vehicle, vmax, disturbance, simulation or {})
+        if isinstance(sim, str):  # no bounded hunting at vmax: the branches from the Hopf point alone
+            diverged, sim = sim, None
         # a quasi-periodic motion is followed down by the walk, and its branch started where it is lowest
         if sim is not None and sim.kind == "periodic":
             start = (sim.centre, sim.period, float(vmax))
@@ -190,6 +198,8 @@ def path(
     settings.update(run_settings(vehicle))
     settings["curvature"] = d.curvature
     notes = list(d.notes)
+    if diverged:
+        notes.append(f"no bounded hunting at {vmax:g} m/s from the disturbance ({diverged})")
     failed = any("does not converge" in n for n in notes)
     settings["hunting_not_periodic"] = bool(sim is not None and (sim.kind != "periodic" or failed))
     if sim is not None:
