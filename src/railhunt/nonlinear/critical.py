@@ -190,10 +190,23 @@ def path(
             f"the speed range {vmin:g}-{vmax:g} m/s does not contain the Hopf point and no starting cycle was found"
         )
     kw = {"dv_max": step, "v_scale": 1.0, "hopf": hopf, "rtol": rtol, "progress": progress}
-    if hopf is None and start is None:  # only the quasi-periodic hunting: the walk starts its branch
-        d = Diagram(None, None, None, None, (), (), None, None)
-    else:
-        d = diagram(system, vmin, vmax, cycle=start, **kw)
+    d = None
+    if hopf is not None:
+        try:
+            d = diagram(system, vmin, vmax, cycle=start, **kw)
+        except RailhuntError as exc:  # no first orbit at the Hopf point: the hunting may still be followed
+            if sim is None or "near the Hopf point" not in str(exc):
+                raise
+            notes = (f"{exc}: the branch from the Hopf point is not followed",)
+            d = Diagram(hopf[0], 2 * np.pi / hopf[1], None, None, (), (), None, None, notes)
+    if d is None or (start is not None and not d.orbits):
+        # a periodic hunting motion starts its own branch; a quasi-periodic one waits for the walk
+        d = d or Diagram(None, None, None, None, (), (), None, None)
+        if start is not None:
+            try:
+                d = combine(d, diagram(system, vmin, vmax, cycle=start, follow_hopf=False, **kw))
+            except RailhuntError as exc:
+                d = combine(d, Diagram(None, None, None, None, (), (), None, None, (str(exc),)))
     settings = {"vmin": vmin, "vmax": vmax, "step": step, "rtol": rtol, "labels": list(system.labels)}
     settings.update(run_settings(vehicle))
     settings["curvature"] = d.curvature
