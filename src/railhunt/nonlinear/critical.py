@@ -235,7 +235,11 @@ def path(
         if w.section is not None and w.section.period:
             try:
                 cyc = (w.section.centre, w.section.period, w.lowest)
-                d = combine(d, diagram(system, vmin, vmax, cycle=cyc, follow_hopf=False, label="hunting", **kw))
+                # its fold lies below the walk's lowest speed; above it the branch is the walk's (unstable
+                # beyond a Neimark-Sacker point), followed only two steps up: on S1002/60E1 its unstable
+                # part creeps along the contact point's jump (0.22 mm at 39 m/s) in ever smaller steps
+                top = min(vmax, w.lowest + 2 * step)
+                d = combine(d, diagram(system, vmin, top, cycle=cyc, follow_hopf=False, label="hunting", **kw))
             except RailhuntError as exc:
                 notes.append(f"{exc}: no periodic hunting orbit found at the lowest hunting speed {w.lowest:g} m/s")
     pick = _pick(d, w, sim, step / 2 ** (hunting.get("refine", 4)))
