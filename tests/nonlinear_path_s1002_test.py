@@ -157,9 +157,12 @@ def _run_from(veh, v, x0, duration=60.0):
     return [0.5 * float(np.ptp(u[(r.t >= k) & (r.t < k + 5.0)])) for k in np.arange(0.0, duration, 5.0)]
 
 
-@pytest.fixture(scope="module", params=["she", "polach", "linear"])
+@pytest.fixture(scope="module", params=["she", "polach"])
 def default_vehicle(request):
-    """The default critical-speed (path following, with the hunting walk) on the default vehicle."""
+    """The default critical-speed (path following, with the hunting walk) on the default vehicle.
+
+    Kalker's linear creep is not among the laws: at 40 m/s its motion grows until the vehicle leaves the
+    track (no bounded hunting), and no first orbit is found at its Hopf point (29.04 m/s)."""
     from railhunt.nonlinear.critical import path
 
     m = railhunt.load_model("coach17")
