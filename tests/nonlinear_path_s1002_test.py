@@ -210,3 +210,19 @@ def test_default_vehicle_slow_ramp_lies_at_or_below_within_3_percent(default_veh
     lost = loss_speed(*envelope(ramp.speeds, ramp.wheelrail["u"][:, 0]), FLOOR)
     assert lost is not None
     assert 0.97 * v <= lost <= v
+
+
+@pytest.mark.long
+def test_the_guide_prints_the_default_vehicles_numbers(default_vehicle):
+    """docs/guide/nonlinear.md's path-following table carries, per law, the Hopf point and the nonlinear
+    critical speed that the default run gives (the row is written from this run, not typed)."""
+    from pathlib import Path
+
+    law, _, r = default_vehicle
+    page = Path(__file__).resolve().parents[1] / "docs" / "guide" / "nonlinear.md"
+    name = {"she": "SHE", "polach": "Polach"}[law]
+    rows = [line for line in page.read_text(encoding="utf-8").splitlines()
+            if line.startswith(f"| S1002/60E1, flange in the table, {name} |")]  # fmt: skip
+    assert len(rows) == 1
+    shown = (f"{r.linear_critical_speed:.3f} m/s", f"{r.nonlinear_critical_speed:.3f} m/s")
+    assert all(s in rows[0] for s in shown), (shown, r.critical_kind, r.critical_amplitude, r.small_cycle_speed)
