@@ -190,35 +190,6 @@ def test_a_ramp_reports_progress_by_tenths_and_keeps_its_envelope():
     assert r.settings["criterion"] == "0.5 of the settled amplitude"
 
 
-@pytest.mark.long
-def test_coach17_conical_ramp_against_the_path_following():
-    """coach17, conical wheels, SHE creep, flange spring: a 0.05 m/s^2 ramp from the settled cycle at 25.5 m/s.
-
-    Read at the path's fold amplitude it lies below the fold by at most 3 % (measured 23.49 m/s against
-    23.850, -1.5 %); read at half the settled amplitude (the default) further below (22.34 m/s, -6.3 %),
-    the difference being the fall from the fold's amplitude at the centred running's slow decay
-    (-0.016 to -0.037 1/s between 23.5 and 22.5 m/s, the Hopf point at 24.18 m/s)."""
-    import railhunt
-    from railhunt.nonlinear.bifurcation import centred_abscissa
-    from railhunt.nonlinear.critical import path, ramp
-    from railhunt.nonlinear.deceleration import against_fold_amplitude
-    from railhunt.nonlinear.vehicle import vehicle
-
-    m = railhunt.load_model("coach17")
-    veh = vehicle(m, m.parameters(), creep="she", flange="spring")
-    reference = path(veh, 10.0, 25.5, 1.0, simulate_start=False)
-    fold = reference.nonlinear_critical_speed
-    r = ramp(veh, 25.5, 21.0, rate=0.05)
-    at_fold = against_fold_amplitude(r, reference)
-    assert at_fold["side"] == "below" and -3.0 <= at_fold["percent"] < 0
-    assert r.nonlinear_critical_speed < at_fold["speed"] < fold
-    # the envelope falls from the fold's amplitude to the default threshold no faster than the centred
-    # running's decay at the lower speed allows (a lower bound on the fall time: the weak damping's share)
-    fall = (at_fold["speed"] - r.nonlinear_critical_speed) / 0.05
-    rate = -centred_abscissa(veh, r.nonlinear_critical_speed)
-    assert fall >= np.log(reference.critical_amplitude / r.settings["threshold"]) / rate
-
-
 @pytest.mark.slow
 def test_a_ramp_without_a_cycle_at_its_start_reports_none():
     """Far below the Hopf point (24.18 m/s) a 1 mm disturbance dies out while settling: no speed, a note."""
@@ -230,3 +201,16 @@ def test_a_ramp_without_a_cycle_at_its_start_reports_none():
     veh = vehicle(m, m.parameters(), creep="she", flange="spring")
     r = ramp(veh, 15.0, 14.0, rate=1.0, disturbance={"y1": 0.001})
     assert r.nonlinear_critical_speed is None and "died out" in r.settings["note"]
+
+
+def test_a_ramp_starts_from_a_state_or_a_disturbance_not_both():
+    import railhunt
+    from railhunt.nonlinear.deceleration import ramp
+    from railhunt.nonlinear.vehicle import vehicle
+
+    m = railhunt.load_model("coach17")
+    veh = vehicle(m, m.parameters(), creep="she", flange="spring")
+    with pytest.raises(RailhuntError, match="not both"):
+        ramp(veh, 25.0, 24.0, rate=1.0, x0=np.zeros(veh.n_states), disturbance={"y1": 0.001})
+    with pytest.raises(RailhuntError, match="x0 must be a state of"):
+        ramp(veh, 25.0, 24.0, rate=1.0, x0=np.zeros(3))

@@ -117,6 +117,7 @@ def ramp(
     threshold: float | None = None,
     fraction: float = 0.5,
     disturbance: dict | None = None,
+    x0=None,
     dt: float = 2e-3,
     progress=None,
     **options,
@@ -150,6 +151,10 @@ def ramp(
         Default threshold as a fraction of the settled amplitude at ``vstart``.
     disturbance : dict, optional
         Coordinate name -> initial displacement (m or rad); default 6 mm lateral offset of the leading wheelset.
+    x0 : array_like, optional
+        The initial state instead of ``disturbance`` (SI, the vehicle's state vector): a state on a
+        cycle at ``vstart`` (a periodic orbit of the path following, ``Orbit.x0``), so that the
+        settling at ``vstart`` ends after its first two windows.
     dt : float, optional
         Time step, s.
     progress : callable, optional
@@ -167,7 +172,14 @@ def ramp(
     if not (vstart > vend > 0 and rate > 0):
         raise RailhuntError(f"ramp: need vstart > vend > 0 and rate > 0 (got {vstart}, {vend}, {rate})")
     v_lin = hopf_speed(vehicle, 1.0, vstart * 1.5)
-    x0 = initial_state(vehicle, disturbance)
+    if x0 is None:
+        x0 = initial_state(vehicle, disturbance)
+    elif disturbance is not None:
+        raise RailhuntError("ramp: give either a disturbance or an initial state x0, not both")
+    else:
+        x0 = np.array(x0, dtype=float)
+        if x0.shape != (vehicle.n_states,):
+            raise RailhuntError(f"ramp: x0 must be a state of {vehicle.n_states} entries, got shape {x0.shape}")
     x, settled_amplitude, settled, died = _settle(vehicle, vstart, x0, settle, dt, options)
     duration, parts = (vstart - vend) / rate, 10
     speed, u = [np.array([])], [np.array([])]
