@@ -92,3 +92,17 @@ def test_ramp_and_continuation_agree_on_coach17_conical():
 
     slow = ramp(veh, 24.5, 19.0, rate=0.05, settle=5.0)
     assert slow.nonlinear_critical_speed == pytest.approx(fold, rel=0.02)
+
+
+def test_a_fall_away_from_a_cycle_is_told_from_the_convergence_to_one():
+    """The stepping's hold check (:func:`railhunt.nonlinear.stepping._falls`) on window amplitudes of known motions."""
+    from railhunt.nonlinear.stepping import _falls
+
+    k = np.arange(6.0)
+    decay = list(6e-3 * 0.95**k)  # the centred running's decay: geometric towards zero
+    converge = list(7e-3 + 1e-3 * 0.7**k)  # towards a smaller cycle of 7 mm from above
+    ghost = list(7e-3 - 1e-4 * k**2)  # leaving a fold's ghost: the fall speeds up
+    wander = list(7e-3 * (1 + 2e-3 * np.array([1, -1, 0.5, -0.5, 0.2, 0.0])))  # an irregular cycle, 0.2 %
+    rising = list(6e-3 + 1e-3 * (1 - 0.7**k))
+    assert _falls(decay) and _falls(ghost)
+    assert not any(_falls(h) for h in (converge, wander, rising, decay[:2]))

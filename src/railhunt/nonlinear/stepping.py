@@ -1,4 +1,15 @@
-"""Stepped continuation of the limit cycle (as DYTSI does): down in speed from a settled cycle, bisecting the fold."""
+"""Stepped continuation of the limit cycle (as DYTSI does): down in speed from a settled cycle, bisecting the fold.
+
+Near a fold of cycles (a saddle-node) the motion just below it lingers at the fold's amplitude (its
+ghost; Strogatz, *Nonlinear Dynamics and Chaos*, 1994, section 4.3: the passage takes a time of
+order 1 / sqrt(v_f - v)) and then falls away. Two windows whose amplitudes agree within a few per
+cent cannot tell that from a cycle: coach17 on conical wheels with SHE creep, 2 s windows agreeing to
+2 %, counted hunting down to 23.28 m/s, 2.4 % below the fold at 23.85 m/s, where a run started on the
+fold's cycle at 0.99 x the fold loses it within 60 s. So each cycle near the fold (the lowest speed
+of the coarse steps and every bisection speed) must also *hold* for ``hold`` seconds (60 s, the
+horizon of the constant-speed check of issue 23): in windows of ``hold_window`` seconds its amplitude
+must not fall in a way that leads away from a cycle (:func:`_falls`).
+"""
 
 from __future__ import annotations
 
@@ -15,7 +26,9 @@ from railhunt.nonlinear.bifurcation import (
     initial_state,
     run_settings,
 )
-from railhunt.nonlinear.limitcycle import limit_cycle
+from railhunt.nonlinear.limitcycle import cycle_measure, limit_cycle
+from railhunt.nonlinear.simulate import integrate
+from railhunt.response.track import FlatTrack
 
 __all__ = ["continuation"]
 
@@ -28,6 +41,39 @@ def _check_range(vmin, vmax, step):
         raise RailhuntError(f"vmin {vmin:g} m/s must be below vmax {vmax:g} m/s")
 
 
+def _falls(history: list[float], significant: float = 0.01) -> bool:
+    """Whether the last three window amplitudes fall away from any cycle.
+
+    A fall counts when a1 > a2 > a3 and a1 - a3 exceeds ``significant`` of a3 (below that, window
+    sampling and an irregular cycle's wandering). It leads away from a cycle when it does not slow
+    down (a3 - 2 a2 + a1 <= 0: leaving a fold's ghost) or when it slows down geometrically towards
+    (near) zero: Aitken's delta-squared extrapolation a3 - (a3 - a2)^2 / (a3 - 2 a2 + a1) below a
+    quarter of a3 (the decay of the centred running). A fall that slows down towards a positive
+    amplitude is the convergence to a smaller cycle.
+    """
+    if len(history) < 3:
+        return False
+    a1, a2, a3 = history[-3:]
+    if not (a1 > a2 > a3) or a1 - a3 <= significant * a3:
+        return False
+    d = a3 - 2 * a2 + a1
+    return d <= 0 or a3 - (a3 - a2) ** 2 / d < 0.25 * a3
+
+
+def _holds(vehicle, v, x, hold, window, options):
+    """Run ``hold`` s at ``v`` from ``x`` in windows: (whether the cycle holds, the final state)."""
+    floor, dt = options.get("floor", 2e-4), options.get("dt", 2e-3)
+    run = {k: val for k, val in options.items() if k not in ("window", "max_windows", "tol", "floor", "dt")}
+    history: list[float] = []
+    for _ in range(max(3, int(round(hold / window)))):
+        r = integrate(vehicle, v, FlatTrack(), window, dt, x0=x, **run)
+        x = r.state[-1]
+        history.append(float(cycle_measure(r, floor)[0][0]))
+        if history[-1] < floor or _falls(history):
+            return False, x
+    return True, x
+
+
 def continuation(
     vehicle,
     vmin: float,
@@ -36,6 +82,8 @@ def continuation(
     *,
     disturbance: dict | None = None,
     refine: int = 4,
+    hold: float | None = 60.0,
+    hold_window: float = 5.0,
     progress=None,
     **options,
 ) -> NonlinearCriticalSpeed:
@@ -51,6 +99,11 @@ def continuation(
         Initial displacements at ``vmax`` (default 6 mm of the leading wheelset).
     refine : int
         Bisection steps at the fold (the fold is then known to ``step / 2**refine``).
+    hold : float or None
+        Time a cycle near the fold (the lowest of the coarse steps, each bisection speed) must hold
+        after :func:`~railhunt.nonlinear.limitcycle.limit_cycle` found it, s; None: that verdict alone.
+    hold_window : float
+        Window of that check, s (see the module's docstring).
     progress : callable, optional
         Called as ``progress(done, total)`` after each speed of the downward steps.
     **options
@@ -68,24 +121,37 @@ def continuation(
     x = initial_state(vehicle, disturbance)
     speeds = np.arange(vmax, vmin - 0.5 * step, -step)
     cycles: list[CyclePoint] = []
-    last = None  # (speed, state) of the lowest cycle so far
+    coarse = []  # (speed, state) of each cycle of the coarse steps
     fold = None
+
+    def held(v, state):
+        return (True, state) if hold is None else _holds(vehicle, v, state, hold, hold_window, options)
+
     for k, v in enumerate(speeds):
         point, x_new = limit_cycle(vehicle, float(v), x, **options)
         if progress:
             progress(k + 1, len(speeds))
         if point.branch == "limit cycle":
             cycles.append(point)
-            last, x = (float(v), x_new), x_new
+            coarse.append((float(v), x_new))
+            x = x_new
             continue
-        if last is not None:
-            lo, hi = float(v), last[0]
+        lo = float(v)
+        while coarse:  # the lowest coarse cycle may be a fold's ghost: it must hold
+            ok, state = held(*coarse[-1])
+            if ok:
+                break
+            lo = coarse.pop()[0]
+            cycles = [c for c in cycles if c.speed != lo]
+        if coarse:
+            hi = coarse[-1][0]
             for _ in range(refine):
                 mid = 0.5 * (lo + hi)
-                p_mid, x_mid = limit_cycle(vehicle, mid, last[1], **options)
-                if p_mid.branch == "limit cycle":
+                p_mid, x_mid = limit_cycle(vehicle, mid, state, **options)
+                ok, x_mid = held(mid, x_mid) if p_mid.branch == "limit cycle" else (False, x_mid)
+                if ok:
                     cycles.append(p_mid)
-                    hi, last = mid, (mid, x_mid)
+                    hi, state = mid, x_mid
                 else:
                     lo = mid
             fold = hi
@@ -95,7 +161,7 @@ def continuation(
         for v in np.arange(vmin, vmax + 0.5 * step, step)
     ]
     branch = tuple(sorted(cycles, key=lambda c: c.speed)) + tuple(centred)
-    settings = {"vmin": vmin, "vmax": vmax, "step": step, "refine": refine, **run_settings(vehicle)}
+    settings = {"vmin": vmin, "vmax": vmax, "step": step, "refine": refine, "hold": hold, **run_settings(vehicle)}
     if not cycles:
         settings["note"] = f"no limit cycle at {vmax:g} m/s from the disturbance"
     elif fold is None:
