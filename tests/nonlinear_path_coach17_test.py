@@ -8,10 +8,11 @@ ramp (Haberman 1979; the normal form's constants are checked in ``nonlinear_ramp
 
 The three laws, flange spring (14.6 MN/m beyond 9.1 mm), mu = 0.3:
 
-- ``she`` and ``polach``: the Hopf point (24.180 m/s) is subcritical; the branch of unstable small
-  cycles turns at a fold (SHE 23.85 m/s, 7.05 mm; Polach 24.03 m/s, 7.2 mm) into the stable hunting
-  cycle, whose largest nontrivial Floquet multiplier near the fold is about 0.994 per 0.41 s period
-  (a relaxation time T / |ln mu| of about 70 s): below the fold the cycle is lost slowly.
+- ``she`` and ``polach``: from the Hopf point (24.180 m/s) the branch of unstable small cycles
+  falls (with Polach's law after a rise of 0.011 m/s to a fold at 0.14 mm) to a fold (SHE 23.850 m/s,
+  7.05 mm; Polach 24.030 m/s, 7.08 mm), where it turns into the stable hunting cycle, whose largest
+  nontrivial Floquet multiplier near the fold is about 0.994 per 0.41 s period (a relaxation time
+  T / |ln mu| of about 70 s): below the fold the cycle is lost slowly.
 - ``linear`` (Kalker's linear law): below the flange clearance the forces are linear but for the
   conical geometry's contact angles, so the branch from the Hopf point rises almost vertically (0 to
   6.4 mm within 2e-3 m/s of the Hopf speed), then turns to higher speeds: the critical speed is the
@@ -70,9 +71,11 @@ def test_the_critical_speed_is_the_fold_or_the_hopf_point(conical):
         assert v_c == pytest.approx(v_h, abs=2e-3)
         assert all(abs(o.speed - v_h) < 2e-3 for o in orbits if o.amplitude < 6e-3)
         return
-    assert r.hopf_criticality == "subcritical"
-    assert len(r.folds) == 1 and r.folds[0] < v_h
-    assert v_c == pytest.approx(r.folds[0], abs=1e-9)
+    # the stable cycle turns at a fold below the Hopf point; with Polach's law the small cycles leave the Hopf
+    # point to higher speeds by 0.011 m/s (a fold at 0.14 mm: locally supercritical) before they turn back
+    assert v_c == pytest.approx(min(r.folds), abs=1e-9) and v_c < v_h
+    assert all(f < v_h + 0.02 for f in r.folds)
+    assert r.hopf_criticality == ("subcritical" if law == "she" else "supercritical")
     below = [o for o in orbits if o.speed < v_h]
     # between the fold and the Hopf point: an unstable small cycle and a stable large one at each speed
     assert any(o.stable for o in below) and any(not o.stable for o in below)
