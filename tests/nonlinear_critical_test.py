@@ -75,25 +75,6 @@ def test_no_limit_cycle_below_linear_critical_speed_with_linear_contact(wheelset
     assert all(b.stable for b in res.branches)
 
 
-@pytest.mark.long  # a minute or more alone: outside the 5-minute suite, in make test-long
-def test_ramp_and_continuation_agree_on_coach17_conical():
-    """Coach17, conical wheels, SHE creep, flange spring: a slow ramp and the continuation find the same fold.
-
-    (About 14 s with the ROS34PW2 integrator. Measured: continuation 23.13 m/s, ramp at 0.05 m/s^2
-    22.88 m/s; a ramp at 0.5 m/s^2 lags to 18.3 m/s, the cycle of this coach decays slowly below the fold.)
-    """
-    m = railhunt.load_model("coach17")
-    veh = vehicle(m, m.parameters(), creep="she", friction=0.3, flange="spring")
-    cont = continuation(veh, 12.5, 32.5, 2.5, refine=3, window=1.5, max_windows=5, tol=0.03)
-    assert cont.linear_critical_speed == pytest.approx(24.18, abs=0.01)
-    fold = cont.nonlinear_critical_speed
-    assert fold is not None and fold < cont.linear_critical_speed
-    from railhunt.nonlinear.critical import ramp
-
-    slow = ramp(veh, 24.5, 19.0, rate=0.05, settle=5.0)
-    assert slow.nonlinear_critical_speed == pytest.approx(fold, rel=0.02)
-
-
 def test_a_fall_away_from_a_cycle_is_told_from_the_convergence_to_one():
     """The stepping's hold check (:func:`railhunt.nonlinear.stepping._falls`) on window amplitudes of known motions."""
     from railhunt.nonlinear.stepping import _falls

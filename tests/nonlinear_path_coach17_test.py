@@ -35,7 +35,7 @@ import pytest
 
 import railhunt
 from railhunt.nonlinear.bifurcation import centred_abscissa
-from railhunt.nonlinear.critical import path, ramp
+from railhunt.nonlinear.critical import continuation, path, ramp
 from railhunt.nonlinear.deceleration import against_fold_amplitude
 from railhunt.nonlinear.simulate import integrate
 from railhunt.nonlinear.vehicle import vehicle
@@ -145,3 +145,16 @@ def test_a_ramp_lags_less_the_slower_it_is(conical, ramps):
             for rate, x in ramps.items()
         }
         assert v[0.2] < v[0.05] <= r.nonlinear_critical_speed, reading
+
+
+@pytest.mark.long
+def test_the_stepped_continuation_finds_the_critical_speed_within_its_resolution(conical):
+    """Stepping down from the flange cycle at 27.5 m/s in 2.5 m/s steps, bisected four times (0.156 m/s), each
+    cycle near the fold held 60 s: the fold's ghost is no cycle (2 s windows alone took it for one down to
+    23.28 m/s with SHE creep), so the stepping brackets the path's critical speed (measured from 40 m/s, the
+    command's default: Polach 24.0625 m/s against 24.030)."""
+    _, veh, r, _ = conical
+    cont = continuation(veh, 20.0, 27.5, 2.5, refine=4)
+    v_c, resolution = r.nonlinear_critical_speed, 2.5 / 2**4
+    # above the fold by at most the bisection's last interval; below it by no more than the 60 s hold resolves (1 %)
+    assert 0.99 * v_c <= cont.nonlinear_critical_speed <= v_c + resolution
