@@ -110,10 +110,10 @@ def test_the_hunting_cycle_holds_above_the_critical_speed_and_is_lost_below(coni
 
 @pytest.fixture(scope="module")
 def ramps(conical):
-    """Ramps at 0.05 and 0.2 m/s^2 to 21 m/s, started on the stable cycle nearest 25.5 m/s."""
+    """Ramps at 0.05 and 0.2 m/s^2 to 19 m/s, started on the stable cycle nearest 25.5 m/s."""
     _, veh, _, orbits = conical
     top = max((o for o in orbits if o.stable and o.speed <= 25.6), key=lambda o: o.speed)
-    return {rate: ramp(veh, top.speed, 21.0, rate=rate, x0=top.x0) for rate in (0.05, 0.2)}
+    return {rate: ramp(veh, top.speed, 19.0, rate=rate, x0=top.x0) for rate in (0.05, 0.2)}
 
 
 @pytest.mark.long
