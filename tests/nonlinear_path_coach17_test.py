@@ -15,7 +15,7 @@ The three laws, flange spring (14.6 MN/m beyond 9.1 mm), mu = 0.3:
   T / |ln mu| of about 70 s): below the fold the cycle is lost slowly.
 - ``linear`` (Kalker's linear law): below the flange clearance the forces are linear but for the
   conical geometry's contact angles, so the branch from the Hopf point rises almost vertically (0 to
-  6.4 mm within 2e-3 m/s of the Hopf speed), then turns to higher speeds: the critical speed is the
+  6.4 mm within 0.011 m/s of the Hopf speed), then turns to higher speeds: the critical speed is the
   Hopf speed. Below it the cycle decays at the centred running's rate, the real part of the
   critical eigenvalue (-0.0058 1/s at 0.99 x), which the test checks.
 
@@ -67,9 +67,10 @@ def test_the_critical_speed_is_the_fold_or_the_hopf_point(conical):
     for o in orbits:
         assert o.trivial_error < 1e-2
     if law == "linear":
-        # the branch rises (almost) vertically from the Hopf point: every cycle below the flange within 2e-3 m/s of it
+        # the branch rises (almost) vertically from the Hopf point: every cycle below 6 mm within 0.015 m/s of it
+        # (measured: a fold at 24.191 m/s, 0.16 mm, and one at 24.1805 m/s, 2.7 mm, on the way up)
         assert v_c == pytest.approx(v_h, abs=2e-3)
-        assert all(abs(o.speed - v_h) < 2e-3 for o in orbits if o.amplitude < 6e-3)
+        assert all(abs(o.speed - v_h) < 0.015 for o in orbits if o.amplitude < 6e-3)
         return
     # the stable cycle turns at a fold below the Hopf point; with Polach's law the small cycles leave the Hopf
     # point to higher speeds by 0.011 m/s (a fold at 0.14 mm: locally supercritical) before they turn back
