@@ -86,4 +86,5 @@ def test_a_fall_away_from_a_cycle_is_told_from_the_convergence_to_one():
     wander = list(7e-3 * (1 + 2e-3 * np.array([1, -1, 0.5, -0.5, 0.2, 0.0])))  # an irregular cycle, 0.2 %
     rising = list(6e-3 + 1e-3 * (1 - 0.7**k))
     assert _falls(decay) and _falls(ghost)
-    assert not any(_falls(h) for h in (converge, wander, rising, decay[:2]))
+    assert not any(_falls(h) for h in (converge, wander, rising, decay[:3]))
+    assert not _falls([7e-3, 6.5e-3, 7.2e-3, 6.9e-3, 6.0e-3])  # up and down: an irregular cycle, not a fall

@@ -42,19 +42,20 @@ def _check_range(vmin, vmax, step):
 
 
 def _falls(history: list[float], significant: float = 0.01) -> bool:
-    """Whether the last three window amplitudes fall away from any cycle.
+    """Whether the last window amplitudes fall away from any cycle.
 
-    A fall counts when a1 > a2 > a3 and a1 - a3 exceeds ``significant`` of a3 (below that, window
-    sampling and an irregular cycle's wandering). It leads away from a cycle when it does not slow
+    A fall counts when the last four fall one after the other (a0 > a1 > a2 > a3: an irregular cycle
+    wanders up and down) and a1 - a3 exceeds ``significant`` of a3 (below that, window sampling). It
+    leads away from a cycle when it does not slow
     down (a3 - 2 a2 + a1 <= 0: leaving a fold's ghost) or when it slows down geometrically towards
     (near) zero: Aitken's delta-squared extrapolation a3 - (a3 - a2)^2 / (a3 - 2 a2 + a1) below a
     quarter of a3 (the decay of the centred running). A fall that slows down towards a positive
     amplitude is the convergence to a smaller cycle.
     """
-    if len(history) < 3:
+    if len(history) < 4:
         return False
-    a1, a2, a3 = history[-3:]
-    if not (a1 > a2 > a3) or a1 - a3 <= significant * a3:
+    a0, a1, a2, a3 = history[-4:]
+    if not (a0 > a1 > a2 > a3) or a1 - a3 <= significant * a3:
         return False
     d = a3 - 2 * a2 + a1
     return d <= 0 or a3 - (a3 - a2) ** 2 / d < 0.25 * a3
@@ -65,7 +66,7 @@ def _holds(vehicle, v, x, hold, window, options):
     floor, dt = options.get("floor", 2e-4), options.get("dt", 2e-3)
     run = {k: val for k, val in options.items() if k not in ("window", "max_windows", "tol", "floor", "dt")}
     history: list[float] = []
-    for _ in range(max(3, int(round(hold / window)))):
+    for _ in range(max(4, int(round(hold / window)))):
         r = integrate(vehicle, v, FlatTrack(), window, dt, x0=x, **run)
         x = r.state[-1]
         history.append(float(cycle_measure(r, floor)[0][0]))
