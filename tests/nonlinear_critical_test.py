@@ -88,3 +88,11 @@ def test_a_fall_away_from_a_cycle_is_told_from_the_convergence_to_one():
     assert _falls(decay) and _falls(ghost)
     assert not any(_falls(h) for h in (converge, wander, rising, decay[:3]))
     assert not _falls([7e-3, 6.5e-3, 7.2e-3, 6.9e-3, 6.0e-3])  # up and down: an irregular cycle, not a fall
+
+
+@pytest.mark.parametrize("keyword", ["hold", "hold_window"])
+def test_the_hold_check_needs_a_positive_time(keyword):
+    m = railhunt.load_model("coach17")
+    veh = vehicle(m, m.parameters(), creep="she", flange="spring")
+    with pytest.raises(railhunt.errors.RailhuntError, match=f"{keyword} must be a positive time"):
+        continuation(veh, 20.0, 25.0, 2.5, **{keyword: -1.0})

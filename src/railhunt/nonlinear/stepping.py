@@ -8,7 +8,8 @@ cent cannot tell that from a cycle: coach17 on conical wheels with SHE creep, 2 
 fold's cycle at 0.99 x the fold loses it within 60 s. So each cycle near the fold (the lowest speed
 of the coarse steps and every bisection speed) must also *hold* for ``hold`` seconds (60 s, the
 horizon of the constant-speed check of issue 23): in windows of ``hold_window`` seconds its amplitude
-must not fall in a way that leads away from a cycle (:func:`_falls`).
+must not fall in a way that leads away from a cycle (four windows falling one after the other, the
+fall not slowing down or slowing towards zero).
 """
 
 from __future__ import annotations
@@ -118,6 +119,9 @@ def continuation(
         if no cycle exists at ``vmax``).
     """
     _check_range(vmin, vmax, step)
+    for name, x in (("hold", hold), ("hold_window", hold_window)):
+        if x is not None and not (math.isfinite(x) and x > 0):
+            raise RailhuntError(f"continuation: {name} must be a positive time in s, got {x!r}")
     v_lin = hopf_speed(vehicle, 1.0, max(vmax, 1.0) * 1.5)
     x = initial_state(vehicle, disturbance)
     speeds = np.arange(vmax, vmin - 0.5 * step, -step)
