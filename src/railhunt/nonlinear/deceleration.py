@@ -132,7 +132,12 @@ def ramp(
     cycle) the ramp's lag is the smallest of the slow passage, 1.0188 rate^(2/3) in the normal
     form's units against 2.3381 rate^(2/3) plus the fall time for a threshold far below it (see the
     module's docstring). The envelope is kept (``ramp``), so that :func:`loss_speed` gives the speed
-    for another threshold without a second run.
+    for another threshold without a second run (:func:`against_fold_amplitude`). The default stays a
+    fraction of the settled amplitude: a ramp alone does not know the fold's amplitude, and a larger
+    fixed fraction reads on the stable branch, above the fold, wherever the settled cycle is less than
+    that fraction larger than the fold's. On coach17's conical wheels at 0.05 m/s^2 the default lies
+    6.3-6.6 % below the path following's critical speed and the fold-amplitude reading 1.2-2.8 %
+    (SHE, Polach, Kalker's linear law; ``tests/nonlinear_path_coach17_test.py``).
 
     Parameters
     ----------
