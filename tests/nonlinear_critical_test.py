@@ -75,20 +75,24 @@ def test_no_limit_cycle_below_linear_critical_speed_with_linear_contact(wheelset
     assert all(b.stable for b in res.branches)
 
 
-@pytest.mark.long  # a minute or more alone: outside the 5-minute suite, in make test-long
-def test_ramp_and_continuation_agree_on_coach17_conical():
-    """Coach17, conical wheels, SHE creep, flange spring: a slow ramp and the continuation find the same fold.
+def test_a_fall_away_from_a_cycle_is_told_from_the_convergence_to_one():
+    """The stepping's hold check (:func:`railhunt.nonlinear.stepping._falls`) on window amplitudes of known motions."""
+    from railhunt.nonlinear.stepping import _falls
 
-    (About 14 s with the ROS34PW2 integrator. Measured: continuation 23.13 m/s, ramp at 0.05 m/s^2
-    22.88 m/s; a ramp at 0.5 m/s^2 lags to 18.3 m/s, the cycle of this coach decays slowly below the fold.)
-    """
+    k = np.arange(6.0)
+    decay = list(6e-3 * 0.95**k)  # the centred running's decay: geometric towards zero
+    converge = list(7e-3 + 1e-3 * 0.7**k)  # towards a smaller cycle of 7 mm from above
+    ghost = list(7e-3 - 1e-4 * k**2)  # leaving a fold's ghost: the fall speeds up
+    wander = list(7e-3 * (1 + 2e-3 * np.array([1, -1, 0.5, -0.5, 0.2, 0.0])))  # an irregular cycle, 0.2 %
+    rising = list(6e-3 + 1e-3 * (1 - 0.7**k))
+    assert _falls(decay) and _falls(ghost)
+    assert not any(_falls(h) for h in (converge, wander, rising, decay[:3]))
+    assert not _falls([7e-3, 6.5e-3, 7.2e-3, 6.9e-3, 6.0e-3])  # up and down: an irregular cycle, not a fall
+
+
+@pytest.mark.parametrize("keyword", ["hold", "hold_window"])
+def test_the_hold_check_needs_a_positive_time(keyword):
     m = railhunt.load_model("coach17")
-    veh = vehicle(m, m.parameters(), creep="she", friction=0.3, flange="spring")
-    cont = continuation(veh, 12.5, 32.5, 2.5, refine=3, window=1.5, max_windows=5, tol=0.03)
-    assert cont.linear_critical_speed == pytest.approx(24.18, abs=0.01)
-    fold = cont.nonlinear_critical_speed
-    assert fold is not None and fold < cont.linear_critical_speed
-    from railhunt.nonlinear.critical import ramp
-
-    slow = ramp(veh, 24.5, 19.0, rate=0.05, settle=5.0)
-    assert slow.nonlinear_critical_speed == pytest.approx(fold, rel=0.02)
+    veh = vehicle(m, m.parameters(), creep="she", flange="spring")
+    with pytest.raises(railhunt.errors.RailhuntError, match=f"{keyword} must be a positive time"):
+        continuation(veh, 20.0, 25.0, 2.5, **{keyword: -1.0})

@@ -117,6 +117,7 @@ def ramp(
     threshold: float | None = None,
     fraction: float = 0.5,
     disturbance: dict | None = None,
+    x0=None,
     dt: float = 2e-3,
     progress=None,
     **options,
@@ -131,7 +132,12 @@ def ramp(
     cycle) the ramp's lag is the smallest of the slow passage, 1.0188 rate^(2/3) in the normal
     form's units against 2.3381 rate^(2/3) plus the fall time for a threshold far below it (see the
     module's docstring). The envelope is kept (``ramp``), so that :func:`loss_speed` gives the speed
-    for another threshold without a second run.
+    for another threshold without a second run (:func:`against_fold_amplitude`). The default stays a
+    fraction of the settled amplitude: a ramp alone does not know the fold's amplitude, and a larger
+    fixed fraction reads on the stable branch, above the fold, wherever the settled cycle is less than
+    that fraction larger than the fold's. On coach17's conical wheels at 0.05 m/s^2 the default lies
+    6.3-6.6 % below the path following's critical speed and the fold-amplitude reading 1.2-2.8 %
+    (SHE, Polach, Kalker's linear law; ``tests/nonlinear_path_coach17_test.py``).
 
     Parameters
     ----------
@@ -150,6 +156,10 @@ def ramp(
         Default threshold as a fraction of the settled amplitude at ``vstart``.
     disturbance : dict, optional
         Coordinate name -> initial displacement (m or rad); default 6 mm lateral offset of the leading wheelset.
+    x0 : array_like, optional
+        The initial state instead of ``disturbance`` (SI, the vehicle's state vector): a state on a
+        cycle at ``vstart`` (a periodic orbit of the path following, ``Orbit.x0``), so that the
+        settling at ``vstart`` ends after its first two windows.
     dt : float, optional
         Time step, s.
     progress : callable, optional
@@ -167,7 +177,14 @@ def ramp(
     if not (vstart > vend > 0 and rate > 0):
         raise RailhuntError(f"ramp: need vstart > vend > 0 and rate > 0 (got {vstart}, {vend}, {rate})")
     v_lin = hopf_speed(vehicle, 1.0, vstart * 1.5)
-    x0 = initial_state(vehicle, disturbance)
+    if x0 is None:
+        x0 = initial_state(vehicle, disturbance)
+    elif disturbance is not None:
+        raise RailhuntError("ramp: give either a disturbance or an initial state x0, not both")
+    else:
+        x0 = np.array(x0, dtype=float)
+        if x0.shape != (vehicle.n_states,):
+            raise RailhuntError(f"ramp: x0 must be a state of {vehicle.n_states} entries, got shape {x0.shape}")
     x, settled_amplitude, settled, died = _settle(vehicle, vstart, x0, settle, dt, options)
     duration, parts = (vstart - vend) / rate, 10
     speed, u = [np.array([])], [np.array([])]
