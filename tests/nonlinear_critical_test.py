@@ -76,8 +76,8 @@ def test_no_limit_cycle_below_linear_critical_speed_with_linear_contact(wheelset
 
 
 def test_a_fall_away_from_a_cycle_is_told_from_the_convergence_to_one():
-    """The stepping's hold check (:func:`railhunt.nonlinear.stepping._falls`) on window amplitudes of known motions."""
-    from railhunt.nonlinear.stepping import _falls
+    """The stepping's hold check (:func:`railhunt.nonlinear.hunting.falls`) on window amplitudes of known motions."""
+    from railhunt.nonlinear.hunting import falls
 
     k = np.arange(6.0)
     decay = list(6e-3 * 0.95**k)  # the centred running's decay: geometric towards zero
@@ -85,9 +85,9 @@ def test_a_fall_away_from_a_cycle_is_told_from_the_convergence_to_one():
     ghost = list(7e-3 - 1e-4 * k**2)  # leaving a fold's ghost: the fall speeds up
     wander = list(7e-3 * (1 + 2e-3 * np.array([1, -1, 0.5, -0.5, 0.2, 0.0])))  # an irregular cycle, 0.2 %
     rising = list(6e-3 + 1e-3 * (1 - 0.7**k))
-    assert _falls(decay) and _falls(ghost)
-    assert not any(_falls(h) for h in (converge, wander, rising, decay[:3]))
-    assert not _falls([7e-3, 6.5e-3, 7.2e-3, 6.9e-3, 6.0e-3])  # up and down: an irregular cycle, not a fall
+    assert falls(decay) and falls(ghost)
+    assert not any(falls(h) for h in (converge, wander, rising, decay[:3]))
+    assert not falls([7e-3, 6.5e-3, 7.2e-3, 6.9e-3, 6.0e-3])  # up and down: an irregular cycle, not a fall
 
 
 @pytest.mark.parametrize("keyword", ["hold", "hold_window"])

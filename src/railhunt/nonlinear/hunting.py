@@ -26,7 +26,7 @@ from railhunt.nonlinear.limitcycle import Section, poincare_section
 from railhunt.nonlinear.simulate import integrate
 from railhunt.response.track import FlatTrack
 
-__all__ = ["Walk", "settle", "walk"]
+__all__ = ["Walk", "falls", "settle", "walk"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -74,6 +74,43 @@ class Walk:
         }
 
 
+def falls(history: list[float], significant: float = 0.01) -> bool:
+    """Whether the last window amplitudes fall away from any cycle (the one test of a lost motion, with the floor).
+
+    A fall counts when the last four fall one after the other (a0 > a1 > a2 > a3: an irregular cycle
+    wanders up and down) and a1 - a3 exceeds ``significant`` of a3 (below that, window sampling). It
+    leads away from a cycle when it does not slow
+    down (a3 - 2 a2 + a1 <= 0: leaving a fold's ghost) or when it slows down geometrically towards
+    (near) zero: Aitken's delta-squared extrapolation a3 - (a3 - a2)^2 / (a3 - 2 a2 + a1) below a
+    quarter of a3 (the decay of the centred running). A fall that slows down towards a positive
+    amplitude is the convergence to a smaller cycle.
+
+    Parameters
+    ----------
+    history : list of float
+        The window amplitudes so far, oldest first, m.
+    significant : float
+        The smallest relative fall over the last three windows that counts.
+
+    Returns
+    -------
+    bool
+        True when the motion is leaving any cycle.
+
+    Examples
+    --------
+    >>> falls([7.0e-3, 6.9e-3, 6.8e-3, 6.7e-3]), falls([7.0e-3, 6.0e-3, 5.6e-3, 5.5e-3])
+    (True, False)
+    """
+    if len(history) < 4:
+        return False
+    a0, a1, a2, a3 = history[-4:]
+    if not (a0 > a1 > a2 > a3) or a1 - a3 <= significant * a3:
+        return False
+    d = a3 - 2 * a2 + a1
+    return d <= 0 or a3 - (a3 - a2) ** 2 / d < 0.25 * a3
+
+
 def settle(
     vehicle, v: float, x0, *, floor: float = 2e-4, window: float = 5.0, duration: float = 60.0, method="ROS34PW2"
 ):
@@ -81,7 +118,8 @@ def settle(
 
     The criterion is that of a constant-speed test run of ``duration`` s (issue 23: 60 s): the motion is
     lost when a window's amplitude of the leading wheelset (half its peak-to-peak) falls below ``floor``
-    (the motion has left the hunting for the centred running or a cycle smaller than ``floor``); it
+    (the motion has left the hunting for the centred running or a cycle smaller than ``floor``), or when
+    the windows fall away from any cycle (:func:`falls`, the stepped continuation's hold test too); it
     persists when it is still above ``floor`` after ``duration``. Near the
     speed at which the hunting ends the decay is slow (the ghost of a saddle-node) but steady, window
     after window, so a run ends early as hunting only when its last three windows agree within 1 %
@@ -117,7 +155,7 @@ def settle(
         r = integrate(vehicle, v, FlatTrack(), window, 2e-3, x0=x, method=method)
         x = r.state[-1]
         amps.append(0.5 * float(np.ptp(r.wheelrail["u"][:, 0])))
-        if amps[-1] < floor:
+        if amps[-1] < floor or falls(amps):  # below the floor, or leaving a fold's ghost (as the stepping)
             return False, amps, x
         if len(amps) >= 3:
             a1, a2, a3 = amps[-3:]

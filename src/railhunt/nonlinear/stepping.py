@@ -27,6 +27,7 @@ from railhunt.nonlinear.bifurcation import (
     initial_state,
     run_settings,
 )
+from railhunt.nonlinear.hunting import falls
 from railhunt.nonlinear.limitcycle import cycle_measure, limit_cycle
 from railhunt.nonlinear.simulate import integrate
 from railhunt.response.track import FlatTrack
@@ -42,26 +43,6 @@ def _check_range(vmin, vmax, step):
         raise RailhuntError(f"vmin {vmin:g} m/s must be below vmax {vmax:g} m/s")
 
 
-def _falls(history: list[float], significant: float = 0.01) -> bool:
-    """Whether the last window amplitudes fall away from any cycle.
-
-    A fall counts when the last four fall one after the other (a0 > a1 > a2 > a3: an irregular cycle
-    wanders up and down) and a1 - a3 exceeds ``significant`` of a3 (below that, window sampling). It
-    leads away from a cycle when it does not slow
-    down (a3 - 2 a2 + a1 <= 0: leaving a fold's ghost) or when it slows down geometrically towards
-    (near) zero: Aitken's delta-squared extrapolation a3 - (a3 - a2)^2 / (a3 - 2 a2 + a1) below a
-    quarter of a3 (the decay of the centred running). A fall that slows down towards a positive
-    amplitude is the convergence to a smaller cycle.
-    """
-    if len(history) < 4:
-        return False
-    a0, a1, a2, a3 = history[-4:]
-    if not (a0 > a1 > a2 > a3) or a1 - a3 <= significant * a3:
-        return False
-    d = a3 - 2 * a2 + a1
-    return d <= 0 or a3 - (a3 - a2) ** 2 / d < 0.25 * a3
-
-
 def _holds(vehicle, v, x, hold, window, options):
     """Run ``hold`` s at ``v`` from ``x`` in windows: (whether the cycle holds, the final state)."""
     floor, dt = options.get("floor", 2e-4), options.get("dt", 2e-3)
@@ -71,7 +52,7 @@ def _holds(vehicle, v, x, hold, window, options):
         r = integrate(vehicle, v, FlatTrack(), window, dt, x0=x, **run)
         x = r.state[-1]
         history.append(float(cycle_measure(r, floor)[0][0]))
-        if history[-1] < floor or _falls(history):
+        if history[-1] < floor or falls(history):
             return False, x
     return True, x
 
