@@ -159,3 +159,20 @@ def test_the_stepped_continuation_finds_the_critical_speed_within_its_resolution
     v_c, resolution = r.nonlinear_critical_speed, 2.5 / 2**4
     # above the fold by at most the bisection's last interval; below it by no more than the 60 s hold resolves (1 %)
     assert 0.99 * v_c <= cont.nonlinear_critical_speed <= v_c + resolution
+
+
+@pytest.mark.long
+def test_the_hunting_walk_keeps_the_cycle_above_the_critical_speed_and_loses_its_ghost_below(conical):
+    """The default run's walk (:func:`railhunt.nonlinear.hunting.settle`, 60 s in 5 s windows) tells the
+    hunting from the fold's ghost: from the cycle at the critical speed it keeps the motion at 1.01 x and
+    loses it at 0.99 x, where the amplitude decays slowly, far above the 0.2 mm floor, for the whole
+    minute (without the fall test the walk counted that ghost as hunting and the default conical run
+    reported 22.5 m/s with SHE creep)."""
+    from railhunt.nonlinear.hunting import settle
+
+    _, veh, r, orbits = conical
+    v_c, start = r.nonlinear_critical_speed, _lowest_stable(orbits)
+    kept, _, _ = settle(veh, 1.01 * v_c, start.x0)
+    lost, amps, _ = settle(veh, 0.99 * v_c, start.x0)
+    assert kept and not lost
+    assert min(amps) > 2e-4  # lost by the fall test, not by the floor
