@@ -109,9 +109,8 @@ def test_own_vehicle_page_runs_from_derive_to_the_nonlinear_critical_speed(tmp_p
     path = float(re.search(r"nonlinear critical speed \(path\): ([\d.]+) m/s", outputs[3]).group(1))
     # the definition: the lowest speed with sustained hunting, the stepped simulations' below the periodic orbits
     assert "27.84 m/s" in page and "lowest stable periodic orbit: 27.84" in outputs[3]
-    assert "27.81 m/s" in page and f"{path:.2f}" == "27.81" and "(quasi-periodic)" in outputs[3]
-    assert "1.4 mm" in page and "(quasi-periodic), amplitude 1.4" in outputs[3]
+    assert "27.50 m/s" in page and f"{path:.2f}" == "27.50" and "(quasi-periodic)" in outputs[3]
     stepped = float(re.search(r"nonlinear critical speed \(\w+\): ([\d.]+) m/s", outputs[4]).group(1))
-    # the stepped continuation, by the same fall test from its own speeds, loses the hunting higher (see the page)
+    # the stepped continuation's hold check reads the slow decay just above 27.50 m/s as lost (see the page)
     assert "28.28 m/s" in page and f"{stepped:.2f}" == "28.28"
     assert path < stepped and path < 27.842  # the walk's hunting persists below the Hopf point

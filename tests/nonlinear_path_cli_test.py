@@ -155,7 +155,7 @@ def test_quasi_periodic_hunting_below_the_small_cycle_is_the_critical_speed(monk
     keeps down to 17 m/s gives that speed, with its kind and amplitude; the small cycle of the branch
     from the Hopf point is reported beside it, and the Neimark-Sacker point and the fold stay listed."""
     r, calls = _quasi_periodic_run(monkeypatch, 17.0)
-    assert calls == [{"disturbance": None, "floor": 2e-4}, "restart"]
+    assert calls == [{"disturbance": None, "floor": 2e-4, "ghost": False}, "restart"]
     assert r.nonlinear_critical_speed == 17.0 and r.critical_kind == "quasi-periodic"
     assert r.critical_amplitude == 1.4e-3
     assert r.small_cycle_speed == 19.4 and r.small_cycle_amplitude == 1.0e-4

@@ -226,6 +226,7 @@ def path(
     quasi = settings["hunting_not_periodic"]
     extra, w = (), None
     if quasi and not hunting.pop("off", False):
+        hunting.setdefault("ghost", sim.kind == "periodic")  # a cycle's fold ghost; not a torus' drift
         w = walk(vehicle, vmin, vmax, step, disturbance=disturbance, **hunting)
         settings["hunting_walk"] = w  # JSON by its to_dict(); its state starts the checks on the hunting
         extra = tuple(

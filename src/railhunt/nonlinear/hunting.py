@@ -112,7 +112,15 @@ def falls(history: list[float], significant: float = 0.01) -> bool:
 
 
 def settle(
-    vehicle, v: float, x0, *, floor: float = 2e-4, window: float = 5.0, duration: float = 60.0, method="ROS34PW2"
+    vehicle,
+    v: float,
+    x0,
+    *,
+    floor: float = 2e-4,
+    window: float = 5.0,
+    duration: float = 60.0,
+    method="ROS34PW2",
+    ghost: bool = True,
 ):
     """Run at ``v`` from ``x0`` window by window: whether the hunting motion persists, and the last state.
 
@@ -141,6 +149,12 @@ def settle(
         Longest run, s.
     method : str
         The integrator.
+    ghost : bool
+        Apply the fall test (:func:`falls`) as well as the floor: for a periodic hunting cycle, whose
+        slow decay below its fold would otherwise pass for hunting. A quasi-periodic motion's amplitude
+        drifts for many windows as it adapts to a lower speed, which the fall test reads as a loss
+        (coach17, S1002/60E1, Polach: lost at 33.75 m/s, where 60 s runs keep it down to 24.5 m/s), so
+        for it only the floor counts (``ghost=False``).
 
     Returns
     -------
@@ -155,7 +169,7 @@ def settle(
         r = integrate(vehicle, v, FlatTrack(), window, 2e-3, x0=x, method=method)
         x = r.state[-1]
         amps.append(0.5 * float(np.ptp(r.wheelrail["u"][:, 0])))
-        if amps[-1] < floor or falls(amps):  # below the floor, or leaving a fold's ghost (as the stepping)
+        if amps[-1] < floor or (ghost and falls(amps)):  # below the floor, or leaving a fold's ghost
             return False, amps, x
         if len(amps) >= 3:
             a1, a2, a3 = amps[-3:]
@@ -176,6 +190,7 @@ def walk(
     window: float = 5.0,
     duration: float = 60.0,
     method: str = "ROS34PW2",
+    ghost: bool = True,
     progress=None,
 ) -> Walk:
     """Follow the hunting motion from ``vmax`` down in steps of ``step`` and bisect where it is lost.
@@ -190,7 +205,7 @@ def walk(
         Initial displacements at ``vmax`` (default 6 mm of the leading wheelset).
     refine : int
         Bisection steps where the motion is lost (resolution ``step / 2**refine``).
-    floor, window, duration, method
+    floor, window, duration, method, ghost
         As for :func:`settle`.
     progress : callable, optional
         ``progress(speed, hunting, amplitude)`` after each run.
@@ -199,7 +214,7 @@ def walk(
     -------
     Walk
     """
-    opts = {"floor": floor, "window": window, "duration": duration, "method": method}
+    opts = {"floor": floor, "window": window, "duration": duration, "method": method, "ghost": ghost}
     x = initial_state(vehicle, disturbance)
     points, last, lost = [], None, None
 
