@@ -59,3 +59,19 @@ def random_designs(coach17, n: int, seed: int) -> list:
         d["gamma"] = rng.uniform(0.05, 0.4)
         out.append(base.updated(d, "test"))
     return out
+
+
+# a user's variant of coach17 with lateral bump stops (suspension and curving tests derive it)
+STOPS = '''"""coach17 with lateral bump stops in the central suspension (a user's variant)."""
+
+from derivation.models.coach17 import build as coach17
+
+
+def build():
+    m = coach17().variant("coach17_stops", "coach17 with lateral bump stops")
+    c = m.parameter("c_stop", "m", "lateral bump stop clearance", "test", 0.03)
+    k = m.parameter("k_stop", "N/m", "lateral bump stop stiffness", "test", 1e6)
+    for j in (1, 2):
+        m.bump_stop(f"central lateral, bogie {j}", clearance=c, stiffness=k)
+    return m
+'''

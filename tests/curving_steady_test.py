@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import STOPS
 
 import railhunt
 from railhunt.curving import (
@@ -223,21 +224,6 @@ def test_growth_rate_in_a_huge_radius_is_the_linear_models(coach):
         A = m.system(p).state_matrix(v)
         assert r.growth_rate == pytest.approx(float(np.max(np.linalg.eigvals(A).real)), rel=1e-3, abs=1e-3)
     assert r.to_dict()["stable"] == (r.growth_rate < 0)
-
-
-STOPS = '''"""coach17 with lateral bump stops in the central suspension (a user's variant)."""
-
-from derivation.models.coach17 import build as coach17
-
-
-def build():
-    m = coach17().variant("coach17_stops", "coach17 with lateral bump stops")
-    c = m.parameter("c_stop", "m", "lateral bump stop clearance", "test", 0.03)
-    k = m.parameter("k_stop", "N/m", "lateral bump stop stiffness", "test", 1e6)
-    for j in (1, 2):
-        m.bump_stop(f"central lateral, bogie {j}", clearance=c, stiffness=k)
-    return m
-'''
 
 
 @pytest.fixture(scope="module")

@@ -9,6 +9,7 @@ import sys
 import numpy as np
 import pytest
 import sympy as sp
+from conftest import STOPS
 from scipy.integrate import solve_ivp
 
 from derivation.codegen import render_module
@@ -200,21 +201,6 @@ def test_derive_refuses_a_negative_clearance_in_one_line(tmp_path, capsys):
     assert len(err) == 1 and err[0].startswith("railhunt: error: ") and "bump stop on 'spring'" in err[0], err
     assert "clearance must be positive" in err[0]
     assert not (tmp_path / "out" / "stops.py").exists()
-
-
-STOPS = '''"""coach17 with lateral bump stops in the central suspension (a user's variant)."""
-
-from derivation.models.coach17 import build as coach17
-
-
-def build():
-    m = coach17().variant("coach17_stops", "coach17 with lateral bump stops")
-    c = m.parameter("c_stop", "m", "lateral bump stop clearance", "test", 0.03)
-    k = m.parameter("k_stop", "N/m", "lateral bump stop stiffness", "test", 1e6)
-    for j in (1, 2):
-        m.bump_stop(f"central lateral, bogie {j}", clearance=c, stiffness=k)
-    return m
-'''
 
 
 @pytest.mark.slow
