@@ -78,11 +78,9 @@ def fake(monkeypatch):
     monkeypatch.setattr(hunting, "ramp", ramp)
     monkeypatch.setattr(hunting, "simulate", simulate)
     monkeypatch.setattr(hunting, "assess", assess)
-    from railhunt.reproduction import extensions
+    from railhunt.reproduction import bifurcation
 
-    monkeypatch.setattr(
-        extensions, "BIFURCATION", {}
-    )  # the path following's diagrams: tests/report_bifurcation_test.py
+    monkeypatch.setattr(bifurcation, "BIFURCATION", {})  # the path following's diagrams: report_bifurcation_test
     return calls
 
 

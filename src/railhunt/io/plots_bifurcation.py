@@ -8,7 +8,7 @@ import numpy as np
 
 from railhunt.io.figures import finish, plt
 
-__all__ = ["plot_path_diagram", "stability_segments"]
+__all__ = ["BRANCH_NAMES", "plot_path_diagram", "stability_segments"]
 
 
 def stability_segments(speeds, amplitudes, stable):
@@ -41,41 +41,60 @@ def stability_segments(speeds, amplitudes, stable):
     return out
 
 
-def plot_path_diagram(result, stem: Path, title: str = "") -> list[Path]:
+#: The legend's name of each branch label (a label + " up" is the same branch followed up in speed).
+BRANCH_NAMES = {
+    "hopf": "from the Hopf point",
+    "cycle": "from the simulated cycle",
+    "hunting": "hunting orbit (from the walk's lowest speed)",
+}
+_COLOURS = {"hopf": "tab:blue", "cycle": "tab:orange", "hunting": "tab:purple"}
+
+
+def plot_path_diagram(result, stem: Path, title: str = "", *, names: dict | None = None) -> list[Path]:
     """The leading wheelset's cycle amplitude against speed, per branch: stable solid, unstable dashed.
 
     Folds are marked by circles, period doublings and Neimark-Sacker points by squares, the Hopf
     point by a star, the nonlinear critical speed by a vertical line; the centred running is the axis
     (solid where stable). The points of a hunting motion that is no periodic orbit (``branch``
     "quasi-periodic", measured by stepped simulations: half the peak-to-peak displacement over a
-    window, the envelope's largest) are diamonds, apart from the periodic branches.
+    window, the envelope's largest) are diamonds, apart from the periodic branches, and the speed
+    where those runs lost it is a cross on the axis.
 
     Parameters
     ----------
     result : NonlinearCriticalSpeed
-        A path-following result (``method`` "path"): its ``branches``, ``events``, Hopf point.
+        A path-following result (``method`` "path"): its ``branches``, ``events``, Hopf point and
+        ``settings["hunting_walk"]`` where the walk ran.
     stem, title
         As for :func:`railhunt.io.figures.finish`.
+    names : dict, optional
+        Legend names of branch labels, over ``BRANCH_NAMES`` (e.g. ``{"hopf": "small cycle"}``).
 
     Returns
     -------
     list of pathlib.Path
         ``stem``.png and ``stem``.svg.
     """
+    names = {**BRANCH_NAMES, **(names or {})}
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
     labels = [b.branch for b in result.branches if b.branch not in ("centred", "quasi-periodic")]
-    colours = {"hopf": "tab:blue", "cycle": "tab:orange", "cycle up": "tab:orange"}
+    shown = set()
     for label in dict.fromkeys(labels):
         pts = [b for b in result.branches if b.branch == label]
         runs = stability_segments([p.speed for p in pts], [p.amplitude * 1e3 for p in pts], [p.stable for p in pts])
+        base = label.removesuffix(" up")
         for v, a, s in runs:
-            name = {"hopf": "from the Hopf point", "cycle": "from the simulated cycle"}.get(label)
-            ax.plot(v, a, "-" if s else "--", color=colours.get(label, "tab:purple"), lw=1.6 if s else 1.0,
-                    label=f"{name}, {'stable' if s else 'unstable'}" if name else None)  # fmt: skip
+            entry = f"{names.get(base, base)}, {'stable' if s else 'unstable'}"
+            ax.plot(v, a, "-" if s else "--", color=_COLOURS.get(base, "tab:gray"), lw=1.6 if s else 1.0,
+                    label=None if entry in shown else entry)  # fmt: skip
+            shown.add(entry)
     quasi = sorted((b for b in result.branches if b.branch == "quasi-periodic"), key=lambda b: b.speed)
     if quasi:
         ax.plot([b.speed for b in quasi], [b.amplitude * 1e3 for b in quasi], "D:", ms=4, mfc="none", lw=0.8,
                 color="tab:brown", label="quasi-periodic hunting (simulated)")  # fmt: skip
+    lost = getattr(result.settings.get("hunting_walk"), "lost", None)
+    if lost is not None:
+        ax.plot([lost], [0.0], "x", ms=8, color="tab:brown", label="hunting lost (simulated)")
     cen = [b for b in result.branches if b.branch == "centred"]
     for s in (True, False):
         v = [b.speed for b in cen if b.stable == s]

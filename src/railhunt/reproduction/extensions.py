@@ -6,8 +6,10 @@ Sources: EN 15302 (conicity), Kalker 1990 (creep coefficients), EN 12299 and Spe
 nonlinear hunting (:mod:`railhunt.reproduction.hunting`: Hopf point, continuation, ramp and EN 14363 on
 conical wheels and on S1002/60E1) is computed unless ``quick`` or ``nonlinear="off"``, and with it the
 bifurcation diagram by path following (:func:`railhunt.nonlinear.critical.path`, the definition of the
-nonlinear critical speed): coach17 on conical wheels (``"fast"`` and ``"full"``) and on S1002/60E1
-(``"full"``), each from its Hopf point.
+nonlinear critical speed): coach17 on conical wheels (``"fast"`` and ``"full"``, from the Hopf point) and
+on S1002/60E1 (``"full"``, as ``railhunt nonlinear critical-speed`` runs it: both branches, the small cycle
+from the Hopf point and the hunting motion simulated at the top speed and followed down by the walk of
+:mod:`railhunt.nonlinear.hunting`).
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from railhunt.comfort.ride import ComfortCurve, PointComfort, comfort_at, comfor
 from railhunt.contact.conicity import ConicityCurve, equivalent_conicity
 from railhunt.contact.geometry import ContactTable, contact_table
 from railhunt.contact.linear import contact_parameters
+from railhunt.reproduction.bifurcation import bifurcation_section, draw_bifurcation, gather_bifurcation
 from railhunt.reproduction.hunting import ContactHunting, gather_hunting
 from railhunt.reproduction.hunting_tables import hunting_sections
 from railhunt.response.frf import FrequencyResponse, frf
@@ -35,9 +38,6 @@ __all__ = [
     "CONICITY_AMPLITUDES",
     "FRF_FACTOR",
     "SIGNAL",
-    "BIFURCATION",
-    "gather_bifurcation",
-    "bifurcation_section",
 ]
 
 #: The wheel/rail pair of the report (issue 12): S1002 on 60E1 at 1:40, gauge 1.435 m, flange-back 1.360 m.
@@ -48,10 +48,6 @@ CONICITY_AMPLITUDES = tuple(k * 1e-3 for k in range(1, 7))
 FRF_FACTOR = 0.8
 #: The simulated comfort signal: floor over bogie 2 at FRF_FACTOR x the critical speed, ERRI low, seed 0.
 SIGNAL = {"point": "floor over bogie 2", "track": "erri-low", "duration": 60.0, "warmup": 150.0, "seed": 0}
-#: The bifurcation diagrams: contact -> (vmin, vmax, largest speed step), m/s; the branch from the Hopf point
-#: (on S1002/60E1 the hunting motion is quasi-periodic: following it down by constant-speed runs, as
-#: ``critical-speed`` does, takes about 5 minutes more, so the report shows the small cycle alone).
-BIFURCATION = {"conical": (20.0, 26.0, 1.0), "S1002/60E1": (30.0, 40.0, 2.5)}
 
 
 @dataclass(frozen=True, eq=False)
@@ -259,77 +255,6 @@ def gather_extras(model, params, critical_speed: float, *, quick: bool = False, 
     )
 
 
-def gather_bifurcation(model, params, table, mode: str) -> dict:
-    """The path following's diagrams of ``BIFURCATION`` that ``mode`` asks for, each from the Hopf point.
-
-    Parameters
-    ----------
-    model, params
-        The coach model and its parameters.
-    table : ContactTable
-        The S1002/60E1 contact table.
-    mode : {"full", "fast", "off"}
-        ``"full"``: both contacts; ``"fast"``: conical wheels only; ``"off"``: none.
-
-    Returns
-    -------
-    dict
-        Contact -> :class:`~railhunt.nonlinear.bifurcation.NonlinearCriticalSpeed` (method "path").
-    """
-    from railhunt.nonlinear import critical
-    from railhunt.nonlinear.vehicle import vehicle
-    from railhunt.reproduction.hunting import VEHICLE
-
-    contacts = [c for c in BIFURCATION if mode == "full" or (mode == "fast" and c == "conical")]
-    out = {}
-    for contact in contacts:
-        vmin, vmax, step = BIFURCATION[contact]
-        if contact == "conical":
-            veh = vehicle(model, params, contact="conical", flange="spring", **VEHICLE)
-        else:
-            veh = vehicle(model, params, contact=table, flange="geometry", **VEHICLE)
-        out[contact] = critical.path(veh, vmin, vmax, step, simulate_start=False)
-    return out
-
-
-def bifurcation_section(diagrams: dict) -> dict:
-    """The report's table of the path following: per contact the Hopf point, criticality, folds, critical speed.
-
-    Parameters
-    ----------
-    diagrams : dict
-        From :func:`gather_bifurcation`.
-
-    Returns
-    -------
-    dict
-        A section (title, intro, header, rows) for the report templates.
-    """
-    rows = []
-    for contact, r in diagrams.items():
-        folds = ", ".join(f"{v:.3f}" for v in r.folds) or "none"
-        amp = "" if r.critical_amplitude is None else _fmt(r.critical_amplitude * 1e3, ".3f")
-        crit = "none" if r.nonlinear_critical_speed is None else _fmt(r.nonlinear_critical_speed, ".3f")
-        rows.append([contact, _fmt(r.linear_critical_speed, ".3f"), r.hopf_criticality or "", folds, crit, amp])
-    intro = (
-        "Computed here: coach17, Shen-Hedrick-Elkins creep, mu = 0.3, by path following of the periodic orbits "
-        "from the Hopf point (railhunt.nonlinear.critical.path: single shooting with the monodromy matrix, "
-        "pseudo-arclength continuation, Floquet multipliers, folds by Brent's method). The nonlinear critical "
-        "speed is the lowest speed of a stable periodic orbit on the branch. On S1002/60E1 the branch is the "
-        "small cycle (below 0.25 mm, inside the contact-point jump of the table), and the number in its row "
-        "is the small cycle's, not the hunting's: the hunting motion of the leading bogie at higher amplitude "
-        "is quasi-periodic there and is not on it. `railhunt nonlinear critical-speed --wheel S1002 --rail "
-        "60E1` follows that hunting down by constant-speed runs (about 5 minutes more, left out of the report) "
-        "and reports its lowest speed as the nonlinear critical speed, the small cycle beside it."
-    )
-    return {
-        "title": "Nonlinear hunting: the bifurcation diagram by path following",
-        "intro": intro,
-        "header": ["contact", "Hopf (m/s)", "criticality", "folds (m/s)", "nonlinear critical (m/s)", "amplitude (mm)"],
-        "rows": rows,
-    }
-
-
 def draw_extras(extras: Extras, figs) -> dict[str, str]:
     """Draw the sections' figures into ``figs``; stem -> caption.
 
@@ -367,10 +292,5 @@ def draw_extras(extras: Extras, figs) -> dict[str, str]:
         out["creep_laws"] = "creep laws: Kalker linear, Shen-Hedrick-Elkins, Polach"
         out.update(draw_hunting(extras.hunting, figs))
     if extras.bifurcation:
-        from railhunt.io.plots_bifurcation import plot_path_diagram
-
-        for contact, r in extras.bifurcation.items():
-            stem = "path_" + contact.replace("/", "_").lower()
-            plot_path_diagram(r, figs / stem, f"coach17, {contact}, Shen-Hedrick-Elkins creep")
-            out[stem] = f"bifurcation diagram of coach17 on {contact} by path following (from the Hopf point)"
+        out.update(draw_bifurcation(extras.bifurcation, figs))
     return out
