@@ -7,10 +7,10 @@ Each case runs the command a user runs, in a subprocess, with its defaults unles
 ``railhunt nonlinear bifurcation --json`` for the path following (the diagram alone: from the Hopf
 point and from the cycle simulated at --vmax, folds to 1e-3 m/s, stable and unstable branches) and
 ``railhunt nonlinear critical-speed --method continuation|ramp --json`` for the brute-force
-methods (the stepped continuation finds stable cycles only). It reports the wall time, the Hopf
-speed and criticality, the folds, the nonlinear critical speed (with its kind and amplitude), the
-small cycle beside it (the branch from the Hopf point where it is apart from the hunting) and which
-branches the path found.
+methods (the stepped continuation finds stable cycles only), each with one BLAS thread. It reports
+the wall time, the Hopf speed and criticality, the folds, the nonlinear critical speed (with its kind
+and amplitude), the small cycle beside it (the branch from the Hopf point where it is apart from the
+hunting) and which branches the path found.
 ``--rate`` is the ramp's deceleration (0.05 m/s^2, the issue's cross-check).
 
 ``make bench`` calls :func:`bench_rows` (path and continuation on S1002/60E1, a few minutes), which
@@ -21,10 +21,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import tempfile
 import time
+
+#: Both methods run with one BLAS thread (the bench's condition, whatever the caller's environment).
+ONE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 
 
 def run(contact: str, law: str, method: str, rate: float, extra: list[str]) -> dict:
@@ -38,8 +42,9 @@ def run(contact: str, law: str, method: str, rate: float, extra: list[str]) -> d
             cmd = [sys.executable, "-m", "railhunt", "nonlinear", "critical-speed", "--method", method]
             cmd += ["--rate", str(rate)]
         cmd += [*named, "--creep", law, "--json", *extra]
+        env = {**os.environ, **ONE_THREAD}
         t0 = time.perf_counter()
-        p = subprocess.run(cmd, capture_output=True, text=True)
+        p = subprocess.run(cmd, capture_output=True, text=True, env=env)
         dt = time.perf_counter() - t0
     if p.returncode:
         return {"contact": contact, "law": law, "method": method, "seconds": dt, "error": p.stderr.strip()[-300:]}
