@@ -145,3 +145,43 @@ def test_the_report_s1002_section_carries_the_commands_critical_speed_and_the_sm
     captions = diagrams_module.draw_bifurcation({"S1002/60E1": r}, tmp_path)
     assert list(captions) == ["path_s1002_60e1"] and "small cycle" in captions["path_s1002_60e1"]
     assert (tmp_path / "path_s1002_60e1.png").stat().st_size > 5000
+
+
+def test_the_figure_labels_both_branches_and_zooms_on_the_small_cycle(monkeypatch, tmp_path):
+    """S1002-like result: a small cycle from the Hopf point, a hunting orbit (down and up), the walk's
+    quasi-periodic points and its lost speed. Each branch is in the legend once per stability, stable
+    solid, unstable dashed; the small cycle, 1/50 of the hunting, gets a second panel zoomed on it."""
+    from types import SimpleNamespace
+
+    from railhunt.io import plots_bifurcation
+
+    drawn = {}
+
+    def finish(fig, stem, title, ax, **kw):
+        drawn["fig"], drawn["ax"] = fig, ax
+        return []
+
+    monkeypatch.setattr(plots_bifurcation, "finish", finish)
+    pts = [CyclePoint(30.2 + 0.05 * k, 1e-5 * k, 0.4, k > 1, "hopf", (0.0,), True, 1.0) for k in range(8)]
+    pts += [CyclePoint(27.5 - 0.3 * k, 3.5e-4, 0.4, k < 3, "hunting", (0.0,), True, 1.0) for k in range(5)]
+    pts += [CyclePoint(27.5 + 0.3 * k, 3.4e-4, 0.4, False, "hunting up", (0.0,), True, 1.0) for k in range(5)]
+    pts += [CyclePoint(40 - 2.5 * k, 3e-3 - 2e-4 * k, None, True, "quasi-periodic", (0.0,), True) for k in range(6)]
+    pts += [CyclePoint(float(v), 0.0, None, v < 30, "centred") for v in range(10, 41, 3)]
+    ev = ({"kind": "fold", "speed": 30.57, "amplitude": 8e-5, "branch": "hopf", "extra": {}},)
+    walk = SimpleNamespace(lost=26.56)
+    r = NonlinearCriticalSpeed(
+        "path", 30.17, 26.7, tuple(pts), {}, {"hunting_walk": walk}, (30.57,), "supercritical", ev, 3.5e-4
+    )
+    plots_bifurcation.plot_path_diagram(r, tmp_path / "d", names={"hopf": "small cycle"})
+    fig, ax = drawn["fig"], drawn["ax"]
+    assert len(fig.axes) == 2
+    zoom = next(a for a in fig.axes if a is not ax)
+    assert zoom.get_xlim()[0] < 30.17 and zoom.get_xlim()[1] > 30.57 and zoom.get_ylim()[1] < 0.1  # mm
+    lines = {ln.get_label(): ln for ln in ax.get_lines() if not ln.get_label().startswith("_")}
+    for name in ("small cycle", "hunting orbit (from the walk's lowest speed)"):
+        assert lines[f"{name}, stable"].get_linestyle() == "-"
+        assert lines[f"{name}, unstable"].get_linestyle() == "--"
+    labels = [ln.get_label() for ln in ax.get_lines() if not ln.get_label().startswith("_")]
+    assert len(labels) == len(set(labels))  # the hunting's up part and later runs are not listed twice
+    assert "quasi-periodic hunting (simulated)" in lines and "hunting lost (simulated)" in lines
+    assert list(lines["hunting lost (simulated)"].get_xdata()) == [26.56]

@@ -50,33 +50,20 @@ BRANCH_NAMES = {
 _COLOURS = {"hopf": "tab:blue", "cycle": "tab:orange", "hunting": "tab:purple"}
 
 
-def plot_path_diagram(result, stem: Path, title: str = "", *, names: dict | None = None) -> list[Path]:
-    """The leading wheelset's cycle amplitude against speed, per branch: stable solid, unstable dashed.
+def _small_branches(result) -> list[str]:
+    """Periodic branches below a tenth of the diagram's largest amplitude (the S1002 small cycle)."""
+    moving = [b.amplitude for b in result.branches if b.branch != "centred"]
+    top = max(moving, default=0.0)
+    out = []
+    for label in dict.fromkeys(b.branch for b in result.branches if b.branch not in ("centred", "quasi-periodic")):
+        amps = [b.amplitude for b in result.branches if b.branch == label]
+        if len(amps) > 1 and max(amps) < 0.1 * top:
+            out.append(label)
+    return out
 
-    Folds are marked by circles, period doublings and Neimark-Sacker points by squares, the Hopf
-    point by a star, the nonlinear critical speed by a vertical line; the centred running is the axis
-    (solid where stable). The points of a hunting motion that is no periodic orbit (``branch``
-    "quasi-periodic", measured by stepped simulations: half the peak-to-peak displacement over a
-    window, the envelope's largest) are diamonds, apart from the periodic branches, and the speed
-    where those runs lost it is a cross on the axis.
 
-    Parameters
-    ----------
-    result : NonlinearCriticalSpeed
-        A path-following result (``method`` "path"): its ``branches``, ``events``, Hopf point and
-        ``settings["hunting_walk"]`` where the walk ran.
-    stem, title
-        As for :func:`railhunt.io.figures.finish`.
-    names : dict, optional
-        Legend names of branch labels, over ``BRANCH_NAMES`` (e.g. ``{"hopf": "small cycle"}``).
-
-    Returns
-    -------
-    list of pathlib.Path
-        ``stem``.png and ``stem``.svg.
-    """
-    names = {**BRANCH_NAMES, **(names or {})}
-    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+def _draw(ax, result, names: dict) -> None:
+    """Every branch, event and marker of ``result`` on ``ax`` (see :func:`plot_path_diagram`)."""
     labels = [b.branch for b in result.branches if b.branch not in ("centred", "quasi-periodic")]
     shown = set()
     for label in dict.fromkeys(labels):
@@ -116,5 +103,57 @@ def plot_path_diagram(result, stem: Path, title: str = "", *, names: dict | None
         kind = getattr(result, "critical_kind", None)
         ax.axvline(result.nonlinear_critical_speed, color="tab:green", lw=0.8, ls=":",
                    label="nonlinear critical" + (f" ({kind})" if kind else ""))  # fmt: skip
+
+
+def plot_path_diagram(result, stem: Path, title: str = "", *, names: dict | None = None) -> list[Path]:
+    """The leading wheelset's cycle amplitude against speed, per branch: stable solid, unstable dashed.
+
+    Folds are marked by circles, period doublings and Neimark-Sacker points by squares, the Hopf
+    point by a star, the nonlinear critical speed by a vertical line; the centred running is the axis
+    (solid where stable). The points of a hunting motion that is no periodic orbit (``branch``
+    "quasi-periodic", measured by stepped simulations: half the peak-to-peak displacement over a
+    window, the envelope's largest) are diamonds, apart from the periodic branches, and the speed
+    where those runs lost it is a cross on the axis. A periodic branch below a tenth of the largest
+    amplitude (on S1002/60E1 the small cycle inside the contact point's jump, beside the hunting) is
+    shown again in a second panel zoomed on it.
+
+    Parameters
+    ----------
+    result : NonlinearCriticalSpeed
+        A path-following result (``method`` "path"): its ``branches``, ``events``, Hopf point and
+        ``settings["hunting_walk"]`` where the walk ran.
+    stem, title
+        As for :func:`railhunt.io.figures.finish`.
+    names : dict, optional
+        Legend names of branch labels, over ``BRANCH_NAMES`` (e.g. ``{"hopf": "small cycle"}``).
+
+    Returns
+    -------
+    list of pathlib.Path
+        ``stem``.png and ``stem``.svg.
+    """
+    names = {**BRANCH_NAMES, **(names or {})}
+    small = _small_branches(result)
+    if not small:
+        fig, ax = plt.subplots(figsize=(7.5, 4.5))
+        _draw(ax, result, names)
+    else:  # a branch too small to see beside the hunting: a second panel zoomed on it
+        fig, (ax, zoom) = plt.subplots(1, 2, figsize=(11.0, 4.5), width_ratios=(2.2, 1.0))
+        _draw(ax, result, names)
+        _draw(zoom, result, names)
+        pts = [b for b in result.branches if b.branch in small]
+        v = [p.speed for p in pts] + [e["speed"] for e in result.events if e.get("branch") in small]
+        if "hopf" in small and result.linear_critical_speed:
+            v.append(result.linear_critical_speed)
+        top = 1e3 * max(
+            [p.amplitude for p in pts] + [e["amplitude"] for e in result.events if e.get("branch") in small]
+        )
+        pad = max(0.05 * (max(v) - min(v)), 0.02)
+        zoom.set_xlim(min(v) - pad, max(v) + pad)
+        zoom.set_ylim(-0.08 * top, 1.15 * top)
+        zoom.set_title("zoom: " + ", ".join(names.get(k.removesuffix(" up"), k) for k in dict.fromkeys(
+            k.removesuffix(" up") for k in small)), fontsize=8)  # fmt: skip
+        zoom.set_xlabel("speed (m/s)")
+        zoom.grid(True, alpha=0.3)
     ylabel = "leading wheelset's lateral amplitude (mm)"
     return finish(fig, stem, title or "bifurcation diagram", ax, xlabel="speed (m/s)", ylabel=ylabel, legend=7)
