@@ -223,3 +223,112 @@ def test_a_run_that_leaves_the_track_at_vmax_leaves_the_branch_from_the_hopf_poi
     r = critical.path(veh, 10.0, 30.0, 2.5)
     assert r.nonlinear_critical_speed == 23.9 and r.critical_kind == "periodic" and r.small_cycle_speed is None
     assert "no bounded hunting at 30 m/s" in r.settings["note"] and "hunting_walk" not in r.settings
+
+
+def _conical_run(monkeypatch, lowest, lost, restart=None):
+    """path() on coach17 (conical) with fakes as the default conical run has them: the motion simulated at
+    vmax is a periodic flange-contact cycle whose shooting does not converge; the branch from the Hopf point
+    (24.2 m/s, subcritical) turns at its fold at 23.85 m/s (7.05 mm) into the stable hunting cycle; the walk
+    keeps the hunting (7.3 mm, periodic) down to ``lowest`` and loses it at ``lost``; the branch started from
+    the walk's motion is ``restart`` (or fails)."""
+    import sys
+
+    import railhunt
+    import railhunt.nonlinear.critical as critical
+    from railhunt.nonlinear.diagram import Diagram
+    from railhunt.nonlinear.folds import Event
+    from railhunt.nonlinear.hunting import Walk
+    from railhunt.nonlinear.limitcycle import Section
+    from railhunt.nonlinear.orbit import Orbit
+    from railhunt.nonlinear.vehicle import vehicle
+
+    m = railhunt.load_model("coach17")
+    veh = vehicle(m, m.parameters())
+    x = np.zeros(2 * veh.n)
+    peaks = np.array([9.0e-3, 9.01e-3, 9.0e-3])  # maxima within 1 %: periodic
+    section = Section(30.0, np.array([x, x]), np.array([0.0, 0.5]), 9.0e-3, peaks)
+    low = Section(lowest, np.array([x, x]), np.array([0.0, 0.5]), 7.3e-3, peaks * 7.3 / 9.0)
+    hopf_orbits = (
+        Orbit(24.0, 0.5, x, np.array([3.0e-3]), np.array([1.5]), 0.0, branch="hopf"),  # unstable part
+        Orbit(23.9, 0.5, x, np.array([7.2e-3]), np.array([0.9]), 0.0, branch="hopf"),  # stable part
+        Orbit(25.0, 0.5, x, np.array([8.3e-3]), np.array([0.8]), 0.0, branch="hopf"),
+    )
+    fake = Diagram(24.2, 0.5, "subcritical", -1.0, hopf_orbits, (Event("fold", 23.85, 7.05e-3, "hopf"),), 23.85,
+                   7.05e-3, ("the starting cycle at 30 (period 0.5) does not converge to a periodic orbit: only the "
+                             "branch from the Hopf point is followed",))  # fmt: skip
+    calls = []
+    points = tuple(CyclePoint(v, 7.3e-3, None, True, "hunting") for v in (30.0, 25.0, lowest))
+    walked = Walk(points, lowest, lost, low, x, {})
+    monkeypatch.setattr(critical, "_simulated_cycle", lambda *a: section)
+
+    def fake_diagram(*a, follow_hopf=True, **k):
+        if not follow_hopf:
+            calls.append("restart")
+            if restart is None:
+                raise RailhuntError("the starting cycle does not converge to a periodic orbit")
+            return restart
+        return fake
+
+    monkeypatch.setattr(sys.modules["railhunt.nonlinear.diagram"], "diagram", fake_diagram)
+    monkeypatch.setattr(critical, "walk", lambda *a, **k: calls.append(k) or walked)
+    return critical.path(veh, 10.0, 30.0, 2.5), calls
+
+
+def test_a_walk_that_ends_at_the_hopf_branchs_fold_starts_no_hunting_branch(monkeypatch):
+    """The rule of the default conical run: the walk keeps the hunting at 23.906 m/s and loses it at 23.750;
+    the branch from the Hopf point has its fold at 23.85 m/s (7.05 mm) inside that bracket, at the walk's
+    amplitude (7.3 mm): the walk's hunting is that branch's stable part, so no hunting branch is followed
+    (it would retrace the fold at about 20 s an orbit). The critical speed is that fold, periodic, and the
+    branch from the Hopf point is the hunting, not a small cycle beside it."""
+    r, calls = _conical_run(monkeypatch, 23.906, 23.750)
+    assert "restart" not in calls and len(calls) == 1  # the walk, and no branch from its motion
+    assert r.nonlinear_critical_speed == 23.85 and r.critical_kind == "periodic"
+    assert r.critical_amplitude == 7.05e-3
+    assert r.small_cycle_speed is None and r.small_cycle_amplitude is None
+    assert "no hunting branch is started" in r.settings["note"] and "small cycle" not in r.settings["note"]
+    d = r.to_dict()
+    assert d["small_cycle_speed"] is None and d["small_cycle_amplitude"] is None
+
+
+def test_a_walk_that_ends_apart_from_the_hopf_branchs_fold_starts_the_hunting_branch(monkeypatch):
+    """The rule's other side: lost 0.3 m/s above the Hopf branch's fold (beyond the walk's resolution
+    2.5/16 m/s), the walk's motion starts its own branch. That branch finds the same fold again (23.856 m/s,
+    7.06 mm, within the resolution and the amplitude of the Hopf branch's 23.85): the lower of the two is
+    reported, and the branch from the Hopf point, being the hunting, is no small cycle."""
+    from railhunt.nonlinear.diagram import Diagram
+    from railhunt.nonlinear.folds import Event
+    from railhunt.nonlinear.orbit import Orbit
+
+    x = np.zeros(4)
+    orbits = tuple(Orbit(v, 0.5, x, np.array([7.3e-3]), np.array([0.9]), 0.0, branch="hunting") for v in (23.9, 24.2))
+    found = Diagram(None, None, None, None, orbits, (Event("fold", 23.856, 7.06e-3, "hunting"),), 23.856, 7.06e-3)
+    r, calls = _conical_run(monkeypatch, 24.3, 24.15, restart=found)
+    assert calls[-1] == "restart"
+    assert r.nonlinear_critical_speed == 23.85 and r.critical_kind == "periodic"
+    assert r.small_cycle_speed is None and sorted(r.folds) == [23.85, 23.856]
+
+
+def test_no_bounded_hunting_and_no_orbit_at_the_hopf_point_is_said_in_one_line(capsys, monkeypatch):
+    """S1002/60E1 with Kalker's linear law: the motion at vmax leaves the track (no saturation) and Newton's
+    method finds no first orbit at the Hopf point. The command answers (exit 0): the Hopf point, no nonlinear
+    critical speed, and one line that says why; the JSON carries it as ``settings["no_hunting"]``."""
+    import sys
+
+    import railhunt.nonlinear.critical as critical
+
+    def leaves(*a, **k):
+        raise RailhuntError("the nonlinear run diverged at t = 0.6 s (40 m/s): psi2 = -1.27 rad is beyond 1 rad")
+
+    def no_orbit(*a, **k):
+        raise RailhuntError("no periodic orbit of amplitude 5e-05 near the Hopf point at 24.18")
+
+    monkeypatch.setattr(critical, "limit_cycle", leaves)
+    monkeypatch.setattr(sys.modules["railhunt.nonlinear.diagram"], "diagram", no_orbit)
+    assert main(["nonlinear", "critical-speed", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["nonlinear_critical_speed"] is None and d["linear_critical_speed"] == pytest.approx(24.18, abs=0.01)
+    assert d["settings"]["no_hunting"].startswith("no bounded hunting: the motion disturbed at 40 m/s leaves")
+    assert main(["nonlinear", "critical-speed"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert [line for line in out if "no bounded hunting" in line] == [f"  {d['settings']['no_hunting']}"]
+    assert "  nonlinear: none" in out

@@ -315,6 +315,8 @@ def _cmd_critical(args) -> int:
     print(
         f"  nonlinear critical speed ({args.method}): {nl:.2f} m/s ({nl * 3.6:.0f} km/h)" if nl else "  nonlinear: none"
     )
+    if result.settings.get("no_hunting"):
+        print(f"  {result.settings['no_hunting']}")
     if comparison is not None:
         print(f"  against the path following (the definition): {comparison['text']}")
         if comparison.get("at_fold_amplitude"):

@@ -52,16 +52,60 @@ def _simulated_cycle(vehicle, v, disturbance, options):
     return section if section.period else None
 
 
+#: Relative amplitude within which a stable orbit of the branch from the Hopf point is the hunting motion.
+SAME_AMPLITUDE = 0.25
+
+
+def _hopf_lowest(d):
+    """The lowest stable orbit of the branch from the Hopf point: speed and amplitude (None, None without one)."""
+    from railhunt.nonlinear.diagram import lowest_stable
+
+    return lowest_stable([o for o in d.orbits if o.branch == "hopf"], [e for e in d.events if e.branch == "hopf"])
+
+
+def _same(hv, ha, speed, amplitude, below, resolution):
+    """Whether the Hopf branch's lowest stable orbit (``hv``, ``ha``) is the hunting found at ``speed`` (lost at
+    ``below``, None if not lost): inside [below - resolution, speed + resolution], amplitude within SAME_AMPLITUDE."""
+    if hv is None or speed is None or not amplitude:
+        return False
+    lo = (speed if below is None else min(below, speed)) - resolution
+    return lo <= hv <= speed + resolution and abs(ha - amplitude) <= SAME_AMPLITUDE * amplitude
+
+
+def hopf_is_walk(d, w, resolution: float) -> bool:
+    """Whether the walk's hunting is the stable part of the branch from the Hopf point (see :func:`path`, rule 2).
+
+    Parameters
+    ----------
+    d : Diagram
+        The diagram with the branch from the Hopf point.
+    w : Walk or None
+        The hunting walk.
+    resolution : float
+        The walk's resolution, m/s.
+
+    Returns
+    -------
+    bool
+        True when that branch's lowest stable orbit (its fold) lies within ``resolution`` of the bracket
+        [``w.lost``, ``w.lowest``] with an amplitude within 25 % of the walk's motion at ``w.lowest``.
+    """
+    if w is None or w.lowest is None or w.section is None:
+        return False
+    hv, ha = _hopf_lowest(d)
+    return _same(hv, ha, w.lowest, w.section.amplitude, w.lost, resolution)
+
+
 def _pick(d, w, sim, resolution):
     """The hunting's critical speed, amplitude and kind, and the small cycle beside it (see :func:`path`)."""
     from railhunt.nonlinear.diagram import lowest_stable
 
-    hopf = ([o for o in d.orbits if o.branch == "hopf"], [e for e in d.events if e.branch == "hopf"])
     other = ([o for o in d.orbits if o.branch != "hopf"], [e for e in d.events if e.branch != "hopf"])
-    hv, ha = lowest_stable(*hopf)
+    hv, ha = _hopf_lowest(d)
     ov, oa = lowest_stable(*other)
     low = None if w is None or w.lowest is None else w.lowest
-    if sim is None or (not other[0] and low is None):  # no hunting apart from the branch from the Hopf point
+    if sim is None or (not other[0] and low is None) or hopf_is_walk(d, w, resolution):
+        # no hunting apart from the branch from the Hopf point: that branch is the hunting
         return {"speed": d.critical_speed, "amplitude": d.critical_amplitude, "kind": "periodic", "notes": [],
                 "small_cycle": None}  # fmt: skip
     notes, small = [], None
@@ -76,7 +120,10 @@ def _pick(d, w, sim, resolution):
         )
     else:
         speed, amplitude, kind = hv, ha, "periodic"
-    if hv is not None and speed != hv:
+    if _same(hv, ha, speed, amplitude, None, resolution):  # the same fold, found on both branches
+        if hv < speed:
+            speed, amplitude, kind = hv, ha, "periodic"
+    elif hv is not None and speed != hv:
         small = {"speed": hv, "amplitude": ha}
         notes.append(
             f"the branch from the Hopf point (the small cycle, {1e3 * ha:.3f} mm) is stable down to {hv:.3f} m/s, "
@@ -195,7 +242,7 @@ def path(
         try:
             d = diagram(system, vmin, vmax, cycle=start, **kw)
         except RailhuntError as exc:  # no first orbit at the Hopf point: the hunting may still be followed
-            if sim is None or "near the Hopf point" not in str(exc):
+            if (sim is None and not diverged) or "near the Hopf point" not in str(exc):
                 raise
             notes = (f"{exc}: the branch from the Hopf point is not followed",)
             d = Diagram(hopf[0], 2 * np.pi / hopf[1], None, None, (), (), None, None, notes)
@@ -233,7 +280,14 @@ def path(
             CyclePoint(p.speed, p.amplitude, p.period, True, "quasi-periodic", p.amplitudes, p.settled)
             for p in w.points
         )
-        if w.section is not None and w.section.period:
+        resolution = step / 2 ** hunting.get("refine", 4)
+        if hopf_is_walk(d, w, resolution):  # the walk's hunting is the Hopf branch's stable part: no second branch
+            hv = _hopf_lowest(d)[0]
+            notes.append(
+                f"the hunting kept down to {w.lowest:.3f} m/s by constant-speed simulations is the stable part of "
+                f"the branch from the Hopf point (its lowest stable orbit {hv:.3f} m/s): no hunting branch is started"
+            )
+        elif w.section is not None and w.section.period:
             try:
                 cyc = (w.section.centre, w.section.period, w.lowest)
                 # its fold lies below the walk's lowest speed; above it the branch is the walk's (unstable
@@ -247,6 +301,12 @@ def path(
     reported, amplitude, kind = pick["speed"], pick["amplitude"], pick["kind"]
     notes += pick["notes"]
     small = pick["small_cycle"] or {}
+    if reported is None and diverged:  # no bounded hunting and no branch: say so, with the Hopf point
+        settings["no_hunting"] = (
+            f"no bounded hunting: the motion disturbed at {vmax:g} m/s leaves the track and no periodic orbit "
+            f"is found near the Hopf point {d.hopf_speed:.3f} m/s; the nonlinear critical speed is not defined, "
+            "the linear one (the Hopf point) is the only one"
+        )
     if notes:
         settings["note"] = "; ".join(notes)
     points = tuple(
