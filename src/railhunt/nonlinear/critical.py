@@ -204,10 +204,23 @@ def path(
        unless the simulated hunting persists lower by more than the walk's resolution
        (``step / 2**refine``); then that lower speed is, with the section's kind there
        (``critical_kind`` "quasi-periodic" where the motion is no periodic orbit).
+       **The walk's motion on the branch from the Hopf point**: where that branch's lowest stable
+       orbit (its fold) lies within the walk's resolution of the walk's bracket [lost, lowest] and its
+       amplitude within 25 % of the walk's motion at its lowest speed (:func:`hopf_is_walk`), the walk's
+       hunting is that branch's stable part: no ``hunting`` branch is started (it would retrace the
+       fold; on conical wheels, where the flange-contact cycle at 40 m/s is no orbit the shooting
+       converges to, it took most of a 16-min run), and the critical speed is that fold (rule 1).
+       A fold found on both branches (speeds within the resolution, amplitudes within 25 %) is one
+       fold, reported at the lower of the two.
     3. The branch from the Hopf point, where it is apart from the hunting (on S1002/60E1 the small
        cycle inside the contact point's jump across the tread), is reported beside it:
        ``small_cycle_speed`` and ``small_cycle_amplitude``; ``periodic_critical_speed`` is the lowest
-       stable periodic orbit of all branches.
+       stable periodic orbit of all branches. Where that branch is the hunting (rule 1, or the
+       agreement of rule 2) there is no small cycle: both are None.
+    4. Where the motion disturbed at ``vmax`` leaves the track (Kalker's linear law does not saturate)
+       and no first orbit is found at the Hopf point, there is neither a hunting motion nor a branch:
+       ``nonlinear_critical_speed`` is None, ``linear_critical_speed`` the Hopf point,
+       ``hopf_criticality`` None (not determined), and ``settings["no_hunting"]`` says so in one line.
     """
     from railhunt.nonlinear.diagram import Diagram, combine, diagram
     from railhunt.nonlinear.pathfollow import hopf_point
