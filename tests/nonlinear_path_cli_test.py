@@ -332,3 +332,71 @@ def test_no_bounded_hunting_and_no_orbit_at_the_hopf_point_is_said_in_one_line(c
     out = capsys.readouterr().out.splitlines()
     assert [line for line in out if "no bounded hunting" in line] == [f"  {d['settings']['no_hunting']}"]
     assert "  nonlinear: none" in out
+
+
+def _leaves_above(monkeypatch, limit, motion):
+    """path()'s simulated hunting replaced: above ``limit`` m/s the disturbed motion leaves the track, below
+    it the motion is ``motion`` (None: it falls below the floor); no first orbit at the Hopf point."""
+    import sys
+
+    import railhunt.nonlinear.critical as critical
+
+    tried = []
+
+    def simulated(vehicle, v, *a):
+        tried.append(v)
+        return f"the nonlinear run diverged at t = 0.6 s ({v:g} m/s)" if v > limit else motion
+
+    def no_orbit(*a, follow_hopf=True, **k):
+        if follow_hopf:
+            raise RailhuntError("no periodic orbit of amplitude 5e-05 near the Hopf point at 24.18")
+        raise RailhuntError("the starting cycle does not converge to a periodic orbit")
+
+    monkeypatch.setattr(critical, "_simulated_cycle", simulated)
+    monkeypatch.setattr(sys.modules["railhunt.nonlinear.diagram"], "diagram", no_orbit)
+    return critical, tried
+
+
+def test_a_motion_that_keeps_the_track_below_vmax_is_looked_for_and_said(monkeypatch):
+    """Leaving the track at 40 m/s, the disturbed motion is tried at three bisections between the Hopf point
+    (24.18 m/s) and vmax: 32.09 and 28.14 m/s leave, 26.16 m/s keeps the track and falls below the floor
+    (Kalker's linear law on S1002/60E1: the small cycle, 0.03-0.08 mm). No hunting: the one line says where."""
+    import railhunt
+    from railhunt.nonlinear.vehicle import vehicle
+
+    critical, tried = _leaves_above(monkeypatch, 27.0, None)
+    m = railhunt.load_model("coach17")
+    r = critical.path(vehicle(m, m.parameters()), 10.0, 40.0, 2.5)
+    hopf = r.linear_critical_speed
+    assert tried[0] == 40.0 and tried[1] == pytest.approx(0.5 * (hopf + 40.0))
+    assert tried[2] == pytest.approx(0.5 * (hopf + tried[1])) and tried[3] == pytest.approx(0.5 * (hopf + tried[2]))
+    assert [what for _, what in r.settings["on_track"]] == ["leaves the track"] * 2 + ["below the floor"]
+    assert r.nonlinear_critical_speed is None and r.hopf_criticality is None
+    assert (
+        f"keeps the track up to {tried[3]:.3f} m/s (of 3 speeds tried) and falls below the floor"
+        in (r.settings["no_hunting"])
+    )
+
+
+def test_a_hunting_motion_below_the_speed_that_leaves_the_track_is_walked_from_there(monkeypatch):
+    """Where the highest speed that keeps the track has a hunting motion (quasi-periodic, 1.5 mm), the walk
+    starts there, not at vmax, and its lowest speed is the nonlinear critical speed."""
+    import railhunt
+    from railhunt.nonlinear.hunting import Walk
+    from railhunt.nonlinear.limitcycle import Section
+    from railhunt.nonlinear.vehicle import vehicle
+
+    m = railhunt.load_model("coach17")
+    veh = vehicle(m, m.parameters())
+    x = np.zeros(2 * veh.n)
+    peaks = np.array([1.2e-3, 1.5e-3, 1.3e-3])
+    motion = Section(26.0, np.array([x, x]), np.array([0.0, 0.22]), 1.5e-3, peaks)
+    critical, tried = _leaves_above(monkeypatch, 27.0, motion)
+    walks = []
+    low = Section(25.0, np.array([x, x]), np.array([0.0, 0.22]), 1.4e-3, peaks)
+    walked = Walk((CyclePoint(25.0, 1.4e-3, None, True, "hunting"),), 25.0, 24.9, low, x, {})
+    monkeypatch.setattr(critical, "walk", lambda *a, **k: walks.append(a) or walked)
+    r = critical.path(veh, 10.0, 40.0, 2.5)
+    assert len(walks) == 1 and walks[0][2] == pytest.approx(tried[3]) and tried[3] < 27.0
+    assert r.nonlinear_critical_speed == 25.0 and r.critical_kind == "quasi-periodic"
+    assert "no_hunting" not in r.settings and f"simulated at {tried[3]:.3f} m/s" in r.settings["note"]

@@ -96,6 +96,23 @@ def hopf_is_walk(d, w, resolution: float) -> bool:
     return _same(hv, ha, w.lowest, w.section.amplitude, w.lost, resolution)
 
 
+def _on_track(vehicle, lo, hi, disturbance, options, runs: int = 3):
+    """Bisect [``lo``, ``hi``] (the Hopf point, a speed whose disturbed motion leaves the track) for the highest
+    speed at which it keeps the track: that speed (``hi`` if none), its motion (a Section, or None if it falls
+    below the floor or none keeps the track), and the speeds tried with what happened there."""
+    best, tried = (hi, None), []
+    for _ in range(runs):
+        v = 0.5 * (lo + hi)
+        sim = _simulated_cycle(vehicle, v, disturbance, options)
+        if isinstance(sim, str):
+            tried.append((v, "leaves the track"))
+            hi = v
+        else:
+            tried.append((v, "below the floor" if sim is None else f"{1e3 * sim.amplitude:.2f} mm"))
+            best, lo = (v, sim), v
+    return best[0], best[1], tried
+
+
 def _pick(d, w, sim, resolution):
     """The hunting's critical speed, amplitude and kind, and the small cycle beside it (see :func:`path`)."""
     from railhunt.nonlinear.diagram import lowest_stable
@@ -217,8 +234,12 @@ def path(
        ``small_cycle_speed`` and ``small_cycle_amplitude``; ``periodic_critical_speed`` is the lowest
        stable periodic orbit of all branches. Where that branch is the hunting (rule 1, or the
        agreement of rule 2) there is no small cycle: both are None.
-    4. Where the motion disturbed at ``vmax`` leaves the track (Kalker's linear law does not saturate)
-       and no first orbit is found at the Hopf point, there is neither a hunting motion nor a branch:
+    4. Where the motion disturbed at ``vmax`` leaves the track (Kalker's linear law does not saturate),
+       three bisections between the Hopf point and ``vmax`` look for the highest speed whose disturbed
+       motion keeps the track (``settings["on_track"]``: each speed tried and what the motion did). A
+       hunting motion there (above the floor of :func:`~railhunt.nonlinear.limitcycle.limit_cycle`) is
+       the hunting of rules 1-2, simulated and walked from that speed. Where there is none, and no
+       first orbit is found at the Hopf point, there is neither a hunting motion nor a branch:
        ``nonlinear_critical_speed`` is None, ``linear_critical_speed`` the Hopf point,
        ``hopf_criticality`` None (not determined), and ``settings["no_hunting"]`` says so in one line.
     """
@@ -235,16 +256,19 @@ def path(
         raise RailhuntError(f"step {step:g} m/s is larger than the range {vmax - vmin:g} m/s")
     system = VehicleSystem(vehicle)
     hopf = hopf_point(system, vmin, vmax, step=min(0.25, step))
-    start = sim = diverged = None
+    start = sim = diverged = searched = None
+    top = vmax  # where the hunting motion is simulated and the walk starts
     if cycle is not None:
         start = (np.asarray(cycle[0], float), float(cycle[1]), float(vmax))
     elif simulate_start:
         sim = _simulated_cycle(vehicle, vmax, disturbance, simulation or {})
-        if isinstance(sim, str):  # no bounded hunting at vmax: the branches from the Hopf point alone
+        if isinstance(sim, str):  # no bounded hunting at vmax: the highest speed that keeps the track, if any
             diverged, sim = sim, None
+            if hopf is not None and hopf[0] < vmax:
+                top, sim, searched = _on_track(vehicle, hopf[0], vmax, disturbance, simulation or {})
         # a quasi-periodic motion is followed down by the walk, and its branch started where it is lowest
         if sim is not None and sim.kind == "periodic":
-            start = (sim.centre, sim.period, float(vmax))
+            start = (sim.centre, sim.period, float(top))
     if hopf is None and start is None and sim is None:
         raise RailhuntError(
             f"the speed range {vmin:g}-{vmax:g} m/s does not contain the Hopf point and no starting cycle was found"
@@ -273,13 +297,17 @@ def path(
     notes = list(d.notes)
     if diverged:
         notes.append(f"no bounded hunting at {vmax:g} m/s from the disturbance ({diverged})")
+        if searched and sim is not None:
+            notes.append(f"the hunting is simulated at {top:.3f} m/s, the highest speed tried that keeps the track")
+    if searched:
+        settings["on_track"] = searched
     failed = any("does not converge" in n for n in notes)
     settings["hunting_not_periodic"] = bool(sim is not None and (sim.kind != "periodic" or failed))
     if sim is not None:
         settings["hunting_motion"] = sim.to_dict()
     if settings["hunting_not_periodic"]:
         notes.append(
-            f"the hunting motion simulated at {vmax:g} m/s ({1e3 * sim.amplitude:.2f} mm) is "
+            f"the hunting motion simulated at {top:g} m/s ({1e3 * sim.amplitude:.2f} mm) is "
             + ("quasi-periodic" if sim.kind != "periodic" else "not a periodic orbit the shooting converges to")
         )
     hunting = dict(hunting or {})
@@ -287,7 +315,7 @@ def path(
     extra, w = (), None
     if quasi and not hunting.pop("off", False):
         hunting.setdefault("ghost", sim.kind == "periodic")  # a cycle's fold ghost; not a torus' drift
-        w = walk(vehicle, vmin, vmax, step, disturbance=disturbance, **hunting)
+        w = walk(vehicle, vmin, top, step, disturbance=disturbance, **hunting)
         settings["hunting_walk"] = w  # JSON by its to_dict(); its state starts the checks on the hunting
         extra = tuple(
             CyclePoint(p.speed, p.amplitude, p.period, True, "quasi-periodic", p.amplitudes, p.settled)
@@ -306,19 +334,26 @@ def path(
                 # its fold lies below the walk's lowest speed; above it the branch is the walk's (unstable
                 # beyond a Neimark-Sacker point), followed only two steps up: on S1002/60E1 its unstable
                 # part creeps along the contact point's jump (0.22 mm at 39 m/s) in ever smaller steps
-                top = min(vmax, w.lowest + 2 * step)
-                d = combine(d, diagram(system, vmin, top, cycle=cyc, follow_hopf=False, label="hunting", **kw))
+                upper = min(vmax, w.lowest + 2 * step)
+                d = combine(d, diagram(system, vmin, upper, cycle=cyc, follow_hopf=False, label="hunting", **kw))
             except RailhuntError as exc:
                 notes.append(f"{exc}: no periodic hunting orbit found at the lowest hunting speed {w.lowest:g} m/s")
     pick = _pick(d, w, sim, step / 2 ** (hunting.get("refine", 4)))
     reported, amplitude, kind = pick["speed"], pick["amplitude"], pick["kind"]
     notes += pick["notes"]
     small = pick["small_cycle"] or {}
-    if reported is None and diverged:  # no bounded hunting and no branch: say so, with the Hopf point
+    if reported is None and diverged and not d.orbits and w is None:  # no hunting, no branch: say so
+        kept = [v for v, what in (searched or []) if what != "leaves the track"]
+        below = (
+            f"; between the Hopf point and {vmax:g} m/s it keeps the track up to {max(kept):.3f} m/s"
+            f" (of {len(searched)} speeds tried) and falls below the floor there"
+            if kept
+            else ""
+        )
         settings["no_hunting"] = (
-            f"no bounded hunting: the motion disturbed at {vmax:g} m/s leaves the track and no periodic orbit "
-            f"is found near the Hopf point {d.hopf_speed:.3f} m/s; the nonlinear critical speed is not defined, "
-            "the linear one (the Hopf point) is the only one"
+            f"no bounded hunting: the motion disturbed at {vmax:g} m/s leaves the track{below}, and no periodic "
+            f"orbit is found near the Hopf point {d.hopf_speed:.3f} m/s; the nonlinear critical speed is not "
+            "defined, the linear one (the Hopf point) is the only one"
         )
     if notes:
         settings["note"] = "; ".join(notes)
