@@ -308,7 +308,15 @@ def test_a_walk_that_ends_apart_from_the_hopf_branchs_fold_starts_the_hunting_br
     assert r.small_cycle_speed is None and sorted(r.folds) == [23.85, 23.856]
 
 
-def test_no_bounded_hunting_and_no_orbit_at_the_hopf_point_is_said_in_one_line(capsys, monkeypatch):
+@pytest.mark.parametrize(
+    "message",
+    [
+        "the nonlinear run diverged at t = 0.6 s (40 m/s): psi2 = -1.27 rad is beyond 1 rad",
+        "contact table 'table': wheelset 2 reached y - eta = -690 mm at t = 1.9 s (38.6 m/s), outside the column "
+        "y's range [-10, 10] mm: widen the table",  # beyond the flange: the wheelset has left the track too
+    ],
+)
+def test_no_bounded_hunting_and_no_orbit_at_the_hopf_point_is_said_in_one_line(message, capsys, monkeypatch):
     """S1002/60E1 with Kalker's linear law: the motion at vmax leaves the track (no saturation) and Newton's
     method finds no first orbit at the Hopf point. The command answers (exit 0): the Hopf point, no nonlinear
     critical speed, and one line that says why; the JSON carries it as ``settings["no_hunting"]``."""
@@ -317,7 +325,7 @@ def test_no_bounded_hunting_and_no_orbit_at_the_hopf_point_is_said_in_one_line(c
     import railhunt.nonlinear.critical as critical
 
     def leaves(*a, **k):
-        raise RailhuntError("the nonlinear run diverged at t = 0.6 s (40 m/s): psi2 = -1.27 rad is beyond 1 rad")
+        raise RailhuntError(message)
 
     def no_orbit(*a, **k):
         raise RailhuntError("no periodic orbit of amplitude 5e-05 near the Hopf point at 24.18")

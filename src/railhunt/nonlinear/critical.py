@@ -39,11 +39,12 @@ __all__ = ["CyclePoint", "NonlinearCriticalSpeed", "hopf_speed", "limit_cycle", 
 
 def _simulated_cycle(vehicle, v, disturbance, options):
     """The hunting motion simulated at ``v`` from the disturbance, cut by a Poincare section; None if it dies
-    out, the run's message if it leaves the track (an unbounded motion, as with linear creep)."""
+    out, the run's message if it leaves the track (an unbounded motion, as with linear creep: the run
+    diverges, or a wheelset leaves the contact table's lateral range, beyond the flange)."""
     try:
         point, x = limit_cycle(vehicle, v, initial_state(vehicle, disturbance), **options)
     except RailhuntError as exc:
-        if "diverged" not in str(exc):
+        if not any(w in str(exc) for w in ("diverged", "overflowed", "outside the column y's range")):
             raise
         return str(exc)
     if point.branch != "limit cycle" or not point.period:
