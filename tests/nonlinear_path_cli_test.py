@@ -381,7 +381,7 @@ def test_a_motion_that_keeps_the_track_below_vmax_is_looked_for_and_said(monkeyp
     assert [what for _, what in r.settings["on_track"]] == ["leaves the track"] * 2 + ["below the floor"]
     assert r.nonlinear_critical_speed is None and r.hopf_criticality is None
     assert (
-        f"keeps the track up to {tried[3]:.3f} m/s (of 3 speeds tried) and falls below the floor"
+        f"falls below the floor up to {tried[3]:.3f} m/s (the highest of 3 speeds tried that keeps the track"
         in (r.settings["no_hunting"])
     )
 

@@ -346,8 +346,8 @@ def path(
     if reported is None and diverged and not d.orbits and w is None:  # no hunting, no branch: say so
         kept = [v for v, what in (searched or []) if what != "leaves the track"]
         below = (
-            f"; between the Hopf point and {vmax:g} m/s it keeps the track up to {max(kept):.3f} m/s"
-            f" (of {len(searched)} speeds tried) and falls below the floor there"
+            f"; between the Hopf point and {vmax:g} m/s it falls below the floor up to {max(kept):.3f} m/s"
+            f" (the highest of {len(searched)} speeds tried that keeps the track while it settles)"
             if kept
             else ""
         )
