@@ -20,6 +20,8 @@ runs with one BLAS thread, as these numbers were measured.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -162,8 +164,8 @@ def _run_from(veh, v, x0, duration=60.0):
 def default_vehicle(request):
     """The default critical-speed (path following, with the hunting walk) on the default vehicle.
 
-    Kalker's linear creep is not among the laws: at 40 m/s its motion grows until the vehicle leaves the
-    track (no bounded hunting), and no first orbit is found at its Hopf point (29.04 m/s)."""
+    Kalker's linear creep is not among the laws: it has no bounded hunting (see
+    :func:`test_kalker_linear_law_has_no_bounded_hunting_and_says_so`)."""
     from railhunt.nonlinear.critical import path
 
     m = railhunt.load_model("coach17")
@@ -227,3 +229,35 @@ def test_the_guide_prints_the_default_vehicles_numbers(default_vehicle):
     assert len(rows) == 1
     shown = (f"{r.linear_critical_speed:.3f} m/s", f"{r.nonlinear_critical_speed:.3f} m/s")
     assert all(s in rows[0] for s in shown), (shown, r.critical_kind, r.critical_amplitude, r.small_cycle_speed)
+
+
+@pytest.mark.long
+def test_kalker_linear_law_has_no_bounded_hunting_and_says_so():
+    """With Kalker's linear law the creep forces do not saturate: the motion disturbed at 40 m/s leaves the
+    track, and below the speed that keeps it the 6 mm disturbance falls inside the contact point's jump
+    across the tread (the small cycle, below 0.25 mm). The default run answers: the Hopf point (the
+    eigenvalues' crossing), no nonlinear critical speed, and the one line that says why. A 20 s run at the
+    highest speed that keeps the track confirms it: after the first 5 s nothing hunts beyond 0.25 mm."""
+    from railhunt.nonlinear.bifurcation import initial_state
+    from railhunt.nonlinear.critical import path
+
+    m = railhunt.load_model("coach17")
+    table = contact_table("S1002", "60E1", inclination=1 / 40)
+    veh = vehicle(m, m.parameters(), contact=table, creep="linear", flange="geometry")
+    r = path(veh, *DEFAULT_RUN)
+    system = VehicleSystem(veh)
+    abscissa = [np.linalg.eigvals(system.linearise(np.zeros(system.dim), v)[1]).real.max() for v in (28.9, 29.2)]
+    assert abscissa[0] < 0 < abscissa[1] and 28.9 < r.linear_critical_speed < 29.2
+    assert r.nonlinear_critical_speed is None and r.hopf_criticality is None and r.small_cycle_speed is None
+    tried = r.settings["on_track"]
+    kept = [v for v, what in tried if what != "leaves the track"]
+    left = [v for v, what in tried if what == "leaves the track"]
+    assert kept and left and max(kept) < min(left)  # one speed bracketed
+    assert all(what == "below the floor" for v, what in tried if v in kept)
+    assert r.settings["no_hunting"].startswith("no bounded hunting: the motion disturbed at 40 m/s leaves the track")
+    windows = _run_from(veh, max(kept), initial_state(veh, None), 20.0)
+    assert max(windows[1:]) < 0.25e-3, windows
+    page = (Path(__file__).resolve().parents[1] / "docs" / "guide" / "nonlinear.md").read_text(encoding="utf-8")
+    row = [line for line in page.splitlines() if line.startswith("| S1002/60E1, flange in the table, Kalker linear |")]
+    assert len(row) == 1 and f"{r.linear_critical_speed:.3f} m/s" in row[0]
+    assert all(f"{v:.2f}" in row[0] for v, _ in tried), (tried, row)

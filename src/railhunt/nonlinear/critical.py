@@ -34,7 +34,16 @@ from railhunt.nonlinear.hunting import walk
 from railhunt.nonlinear.limitcycle import limit_cycle, poincare_section
 from railhunt.nonlinear.stepping import continuation
 
-__all__ = ["CyclePoint", "NonlinearCriticalSpeed", "hopf_speed", "limit_cycle", "continuation", "ramp", "path"]
+__all__ = [
+    "CyclePoint",
+    "NonlinearCriticalSpeed",
+    "hopf_speed",
+    "limit_cycle",
+    "continuation",
+    "ramp",
+    "path",
+    "hopf_is_walk",
+]
 
 
 def _simulated_cycle(vehicle, v, disturbance, options):
