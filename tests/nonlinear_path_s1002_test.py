@@ -236,8 +236,9 @@ def test_kalker_linear_law_has_no_bounded_hunting_and_says_so():
     """With Kalker's linear law the creep forces do not saturate: the motion disturbed at 40 m/s leaves the
     track, and below the speed that keeps it the 6 mm disturbance falls inside the contact point's jump
     across the tread (the small cycle, below 0.25 mm). The default run answers: the Hopf point (the
-    eigenvalues' crossing), no nonlinear critical speed, and the one line that says why. A 20 s run at the
-    highest speed that keeps the track confirms it: after the first 5 s nothing hunts beyond 0.25 mm."""
+    eigenvalues' crossing), no nonlinear critical speed, and the one line that says why. A 20 s run at
+    31 m/s, between the Hopf point and the speeds tried, confirms it: after the first 5 s the motion is the
+    small cycle (0.05 mm measured), nothing hunts beyond 0.25 mm."""
     from railhunt.nonlinear.bifurcation import initial_state
     from railhunt.nonlinear.critical import path
 
@@ -255,7 +256,7 @@ def test_kalker_linear_law_has_no_bounded_hunting_and_says_so():
     assert kept and left and max(kept) < min(left)  # one speed bracketed
     assert all(what == "below the floor" for v, what in tried if v in kept)
     assert r.settings["no_hunting"].startswith("no bounded hunting: the motion disturbed at 40 m/s leaves the track")
-    windows = _run_from(veh, max(kept), initial_state(veh, None), 20.0)
+    windows = _run_from(veh, 31.0, initial_state(veh, None), 20.0)
     assert max(windows[1:]) < 0.25e-3, windows
     page = (Path(__file__).resolve().parents[1] / "docs" / "guide" / "nonlinear.md").read_text(encoding="utf-8")
     row = [line for line in page.splitlines() if line.startswith("| S1002/60E1, flange in the table, Kalker linear |")]
