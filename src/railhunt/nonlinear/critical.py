@@ -31,6 +31,7 @@ from railhunt.errors import RailhuntError
 from railhunt.nonlinear.bifurcation import CyclePoint, NonlinearCriticalSpeed, hopf_speed, initial_state, run_settings
 from railhunt.nonlinear.deceleration import ramp
 from railhunt.nonlinear.hunting import walk
+from railhunt.nonlinear.hunting_branch import hopf_is_walk, hopf_lowest, pick
 from railhunt.nonlinear.limitcycle import limit_cycle, poincare_section
 from railhunt.nonlinear.stepping import continuation
 
@@ -42,7 +43,6 @@ __all__ = [
     "continuation",
     "ramp",
     "path",
-    "hopf_is_walk",
 ]
 
 
@@ -62,50 +62,6 @@ def _simulated_cycle(vehicle, v, disturbance, options):
     return section if section.period else None
 
 
-#: Relative amplitude within which a stable orbit of the branch from the Hopf point is the hunting motion.
-SAME_AMPLITUDE = 0.25
-
-
-def _hopf_lowest(d):
-    """The lowest stable orbit of the branch from the Hopf point: speed and amplitude (None, None without one)."""
-    from railhunt.nonlinear.diagram import lowest_stable
-
-    return lowest_stable([o for o in d.orbits if o.branch == "hopf"], [e for e in d.events if e.branch == "hopf"])
-
-
-def _same(hv, ha, speed, amplitude, below, resolution):
-    """Whether the Hopf branch's lowest stable orbit (``hv``, ``ha``) is the hunting found at ``speed`` (lost at
-    ``below``, None if not lost): inside [below - resolution, speed + resolution], amplitude within SAME_AMPLITUDE."""
-    if hv is None or speed is None or not amplitude:
-        return False
-    lo = (speed if below is None else min(below, speed)) - resolution
-    return lo <= hv <= speed + resolution and abs(ha - amplitude) <= SAME_AMPLITUDE * amplitude
-
-
-def hopf_is_walk(d, w, resolution: float) -> bool:
-    """Whether the walk's hunting is the stable part of the branch from the Hopf point (see :func:`path`, rule 2).
-
-    Parameters
-    ----------
-    d : Diagram
-        The diagram with the branch from the Hopf point.
-    w : Walk or None
-        The hunting walk.
-    resolution : float
-        The walk's resolution, m/s.
-
-    Returns
-    -------
-    bool
-        True when that branch's lowest stable orbit (its fold) lies within ``resolution`` of the bracket
-        [``w.lost``, ``w.lowest``] with an amplitude within 25 % of the walk's motion at ``w.lowest``.
-    """
-    if w is None or w.lowest is None or w.section is None:
-        return False
-    hv, ha = _hopf_lowest(d)
-    return _same(hv, ha, w.lowest, w.section.amplitude, w.lost, resolution)
-
-
 def _on_track(vehicle, lo, hi, disturbance, options, runs: int = 3):
     """Bisect [``lo``, ``hi``] (the Hopf point, a speed whose disturbed motion leaves the track) for the highest
     speed at which it keeps the track: that speed (``hi`` if none), its motion (a Section, or None if it falls
@@ -121,42 +77,6 @@ def _on_track(vehicle, lo, hi, disturbance, options, runs: int = 3):
             tried.append((v, "below the floor" if sim is None else f"{1e3 * sim.amplitude:.2f} mm"))
             best, lo = (v, sim), v
     return best[0], best[1], tried
-
-
-def _pick(d, w, sim, resolution):
-    """The hunting's critical speed, amplitude and kind, and the small cycle beside it (see :func:`path`)."""
-    from railhunt.nonlinear.diagram import lowest_stable
-
-    other = ([o for o in d.orbits if o.branch != "hopf"], [e for e in d.events if e.branch != "hopf"])
-    hv, ha = _hopf_lowest(d)
-    ov, oa = lowest_stable(*other)
-    low = None if w is None or w.lowest is None else w.lowest
-    if sim is None or (not other[0] and low is None) or hopf_is_walk(d, w, resolution):
-        # no hunting apart from the branch from the Hopf point: that branch is the hunting
-        return {"speed": d.critical_speed, "amplitude": d.critical_amplitude, "kind": "periodic", "notes": [],
-                "small_cycle": None}  # fmt: skip
-    notes, small = [], None
-    if ov is not None and (low is None or ov <= low + resolution):
-        speed, amplitude, kind = ov, oa, "periodic"
-    elif low is not None:
-        speed, amplitude, kind = low, w.section.amplitude, w.kind
-        notes.append(
-            f"hunting persists down to {low:.3f} m/s by constant-speed simulations ({kind}, "
-            f"{1e3 * amplitude:.2f} mm), "
-            + (f"below the periodic hunting orbits' {ov:.3f} m/s" if ov else "no stable periodic hunting orbit found")
-        )
-    else:
-        speed, amplitude, kind = hv, ha, "periodic"
-    if _same(hv, ha, speed, amplitude, None, resolution):  # the same fold, found on both branches
-        if hv < speed:
-            speed, amplitude, kind = hv, ha, "periodic"
-    elif hv is not None and speed != hv:
-        small = {"speed": hv, "amplitude": ha}
-        notes.append(
-            f"the branch from the Hopf point (the small cycle, {1e3 * ha:.3f} mm) is stable down to {hv:.3f} m/s, "
-            "apart from the hunting: reported beside it (small_cycle), not as the nonlinear critical speed"
-        )
-    return {"speed": speed, "amplitude": amplitude, "kind": kind, "notes": notes, "small_cycle": small}
 
 
 def path(
@@ -233,8 +153,9 @@ def path(
        (``critical_kind`` "quasi-periodic" where the motion is no periodic orbit).
        **The walk's motion on the branch from the Hopf point**: where that branch's lowest stable
        orbit (its fold) lies within the walk's resolution of the walk's bracket [lost, lowest] and its
-       amplitude within 25 % of the walk's motion at its lowest speed (:func:`hopf_is_walk`), the walk's
-       hunting is that branch's stable part: no ``hunting`` branch is started (it would retrace the
+       amplitude within 25 % of the walk's motion at its lowest speed
+       (:func:`~railhunt.nonlinear.hunting_branch.hopf_is_walk`), the walk's hunting is that branch's
+       stable part: no ``hunting`` branch is started (it would retrace the
        fold; on conical wheels, where the flange-contact cycle at 40 m/s is no orbit the shooting
        converges to, it took most of a 16-min run), and the critical speed is that fold (rule 1).
        A fold found on both branches (speeds within the resolution, amplitudes within 25 %) is one
@@ -333,7 +254,7 @@ def path(
         )
         resolution = step / 2 ** hunting.get("refine", 4)
         if hopf_is_walk(d, w, resolution):  # the walk's hunting is the Hopf branch's stable part: no second branch
-            hv = _hopf_lowest(d)[0]
+            hv = hopf_lowest(d)[0]
             notes.append(
                 f"the hunting kept down to {w.lowest:.3f} m/s by constant-speed simulations is the stable part of "
                 f"the branch from the Hopf point (its lowest stable orbit {hv:.3f} m/s): no hunting branch is started"
@@ -348,10 +269,10 @@ def path(
                 d = combine(d, diagram(system, vmin, upper, cycle=cyc, follow_hopf=False, label="hunting", **kw))
             except RailhuntError as exc:
                 notes.append(f"{exc}: no periodic hunting orbit found at the lowest hunting speed {w.lowest:g} m/s")
-    pick = _pick(d, w, sim, step / 2 ** (hunting.get("refine", 4)))
-    reported, amplitude, kind = pick["speed"], pick["amplitude"], pick["kind"]
-    notes += pick["notes"]
-    small = pick["small_cycle"] or {}
+    chosen = pick(d, w, sim, step / 2 ** (hunting.get("refine", 4)))
+    reported, amplitude, kind = chosen["speed"], chosen["amplitude"], chosen["kind"]
+    notes += chosen["notes"]
+    small = chosen["small_cycle"] or {}
     if reported is None and diverged and not d.orbits and w is None:  # no hunting, no branch: say so
         kept = [v for v, what in (searched or []) if what != "leaves the track"]
         below = (
