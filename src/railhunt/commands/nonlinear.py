@@ -296,8 +296,8 @@ def _cmd_critical(args) -> int:
     crit = f", {result.hopf_criticality}" if result.hopf_criticality else ""
     print(f"  linear critical speed (Hopf): {lin:.3f} m/s{crit}" if lin else "  linear critical speed: none")
     if result.method == "path":
-        folds = ", ".join(f"{v:.3f}" for v in result.folds) or "none"
-        print(f"  folds of the cycle branches: {folds} m/s")
+        folds = ", ".join(f"{v:.3f}" for v in result.folds)
+        print(f"  folds of the cycle branches: {folds} m/s" if folds else "  folds of the cycle branches: none")
         if result.neimark_sacker:
             print(f"  Neimark-Sacker points: {', '.join(f'{v:.3f}' for v in result.neimark_sacker)} m/s")
         periodic = result.periodic_critical_speed
