@@ -31,19 +31,29 @@ from railhunt.errors import RailhuntError
 from railhunt.nonlinear.bifurcation import CyclePoint, NonlinearCriticalSpeed, hopf_speed, initial_state, run_settings
 from railhunt.nonlinear.deceleration import ramp
 from railhunt.nonlinear.hunting import walk
+from railhunt.nonlinear.hunting_branch import hopf_is_walk, hopf_lowest, pick
 from railhunt.nonlinear.limitcycle import limit_cycle, poincare_section
 from railhunt.nonlinear.stepping import continuation
 
-__all__ = ["CyclePoint", "NonlinearCriticalSpeed", "hopf_speed", "limit_cycle", "continuation", "ramp", "path"]
+__all__ = [
+    "CyclePoint",
+    "NonlinearCriticalSpeed",
+    "hopf_speed",
+    "limit_cycle",
+    "continuation",
+    "ramp",
+    "path",
+]
 
 
 def _simulated_cycle(vehicle, v, disturbance, options):
     """The hunting motion simulated at ``v`` from the disturbance, cut by a Poincare section; None if it dies
-    out, the run's message if it leaves the track (an unbounded motion, as with linear creep)."""
+    out, the run's message if it leaves the track (an unbounded motion, as with linear creep: the run
+    diverges, or a wheelset leaves the contact table's lateral range, beyond the flange)."""
     try:
         point, x = limit_cycle(vehicle, v, initial_state(vehicle, disturbance), **options)
     except RailhuntError as exc:
-        if "diverged" not in str(exc):
+        if not any(w in str(exc) for w in ("diverged", "overflowed", "outside the column y's range")):
             raise
         return str(exc)
     if point.branch != "limit cycle" or not point.period:
@@ -52,37 +62,21 @@ def _simulated_cycle(vehicle, v, disturbance, options):
     return section if section.period else None
 
 
-def _pick(d, w, sim, resolution):
-    """The hunting's critical speed, amplitude and kind, and the small cycle beside it (see :func:`path`)."""
-    from railhunt.nonlinear.diagram import lowest_stable
-
-    hopf = ([o for o in d.orbits if o.branch == "hopf"], [e for e in d.events if e.branch == "hopf"])
-    other = ([o for o in d.orbits if o.branch != "hopf"], [e for e in d.events if e.branch != "hopf"])
-    hv, ha = lowest_stable(*hopf)
-    ov, oa = lowest_stable(*other)
-    low = None if w is None or w.lowest is None else w.lowest
-    if sim is None or (not other[0] and low is None):  # no hunting apart from the branch from the Hopf point
-        return {"speed": d.critical_speed, "amplitude": d.critical_amplitude, "kind": "periodic", "notes": [],
-                "small_cycle": None}  # fmt: skip
-    notes, small = [], None
-    if ov is not None and (low is None or ov <= low + resolution):
-        speed, amplitude, kind = ov, oa, "periodic"
-    elif low is not None:
-        speed, amplitude, kind = low, w.section.amplitude, w.kind
-        notes.append(
-            f"hunting persists down to {low:.3f} m/s by constant-speed simulations ({kind}, "
-            f"{1e3 * amplitude:.2f} mm), "
-            + (f"below the periodic hunting orbits' {ov:.3f} m/s" if ov else "no stable periodic hunting orbit found")
-        )
-    else:
-        speed, amplitude, kind = hv, ha, "periodic"
-    if hv is not None and speed != hv:
-        small = {"speed": hv, "amplitude": ha}
-        notes.append(
-            f"the branch from the Hopf point (the small cycle, {1e3 * ha:.3f} mm) is stable down to {hv:.3f} m/s, "
-            "apart from the hunting: reported beside it (small_cycle), not as the nonlinear critical speed"
-        )
-    return {"speed": speed, "amplitude": amplitude, "kind": kind, "notes": notes, "small_cycle": small}
+def _on_track(vehicle, lo, hi, disturbance, options, runs: int = 3):
+    """Bisect [``lo``, ``hi``] (the Hopf point, a speed whose disturbed motion leaves the track) for the highest
+    speed at which it keeps the track: that speed (``hi`` if none), its motion (a Section, or None if it falls
+    below the floor or none keeps the track), and the speeds tried with what happened there."""
+    best, tried = (hi, None), []
+    for _ in range(runs):
+        v = 0.5 * (lo + hi)
+        sim = _simulated_cycle(vehicle, v, disturbance, options)
+        if isinstance(sim, str):
+            tried.append((v, "leaves the track"))
+            hi = v
+        else:
+            tried.append((v, "below the floor" if sim is None else f"{1e3 * sim.amplitude:.2f} mm"))
+            best, lo = (v, sim), v
+    return best[0], best[1], tried
 
 
 def path(
@@ -157,10 +151,28 @@ def path(
        unless the simulated hunting persists lower by more than the walk's resolution
        (``step / 2**refine``); then that lower speed is, with the section's kind there
        (``critical_kind`` "quasi-periodic" where the motion is no periodic orbit).
+       **The walk's motion on the branch from the Hopf point**: where that branch's lowest stable
+       orbit (its fold) lies within the walk's resolution of the walk's bracket [lost, lowest] and its
+       amplitude within 25 % of the walk's motion at its lowest speed
+       (:func:`~railhunt.nonlinear.hunting_branch.hopf_is_walk`), the walk's hunting is that branch's
+       stable part: no ``hunting`` branch is started (it would retrace the
+       fold; on conical wheels, where the flange-contact cycle at 40 m/s is no orbit the shooting
+       converges to, it took most of a 16-min run), and the critical speed is that fold (rule 1).
+       A fold found on both branches (speeds within the resolution, amplitudes within 25 %) is one
+       fold, reported at the lower of the two.
     3. The branch from the Hopf point, where it is apart from the hunting (on S1002/60E1 the small
        cycle inside the contact point's jump across the tread), is reported beside it:
        ``small_cycle_speed`` and ``small_cycle_amplitude``; ``periodic_critical_speed`` is the lowest
-       stable periodic orbit of all branches.
+       stable periodic orbit of all branches. Where that branch is the hunting (rule 1, or the
+       agreement of rule 2) there is no small cycle: both are None.
+    4. Where the motion disturbed at ``vmax`` leaves the track (Kalker's linear law does not saturate),
+       three bisections between the Hopf point and ``vmax`` look for the highest speed whose disturbed
+       motion keeps the track (``settings["on_track"]``: each speed tried and what the motion did). A
+       hunting motion there (above the floor of :func:`~railhunt.nonlinear.limitcycle.limit_cycle`) is
+       the hunting of rules 1-2, simulated and walked from that speed. Where there is none, and no
+       first orbit is found at the Hopf point, there is neither a hunting motion nor a branch:
+       ``nonlinear_critical_speed`` is None, ``linear_critical_speed`` the Hopf point,
+       ``hopf_criticality`` None (not determined), and ``settings["no_hunting"]`` says so in one line.
     """
     from railhunt.nonlinear.diagram import Diagram, combine, diagram
     from railhunt.nonlinear.pathfollow import hopf_point
@@ -175,16 +187,19 @@ def path(
         raise RailhuntError(f"step {step:g} m/s is larger than the range {vmax - vmin:g} m/s")
     system = VehicleSystem(vehicle)
     hopf = hopf_point(system, vmin, vmax, step=min(0.25, step))
-    start = sim = diverged = None
+    start = sim = diverged = searched = None
+    top = vmax  # where the hunting motion is simulated and the walk starts
     if cycle is not None:
         start = (np.asarray(cycle[0], float), float(cycle[1]), float(vmax))
     elif simulate_start:
         sim = _simulated_cycle(vehicle, vmax, disturbance, simulation or {})
-        if isinstance(sim, str):  # no bounded hunting at vmax: the branches from the Hopf point alone
+        if isinstance(sim, str):  # no bounded hunting at vmax: the highest speed that keeps the track, if any
             diverged, sim = sim, None
+            if hopf is not None and hopf[0] < vmax:
+                top, sim, searched = _on_track(vehicle, hopf[0], vmax, disturbance, simulation or {})
         # a quasi-periodic motion is followed down by the walk, and its branch started where it is lowest
         if sim is not None and sim.kind == "periodic":
-            start = (sim.centre, sim.period, float(vmax))
+            start = (sim.centre, sim.period, float(top))
     if hopf is None and start is None and sim is None:
         raise RailhuntError(
             f"the speed range {vmin:g}-{vmax:g} m/s does not contain the Hopf point and no starting cycle was found"
@@ -195,7 +210,7 @@ def path(
         try:
             d = diagram(system, vmin, vmax, cycle=start, **kw)
         except RailhuntError as exc:  # no first orbit at the Hopf point: the hunting may still be followed
-            if sim is None or "near the Hopf point" not in str(exc):
+            if (sim is None and not diverged) or "near the Hopf point" not in str(exc):
                 raise
             notes = (f"{exc}: the branch from the Hopf point is not followed",)
             d = Diagram(hopf[0], 2 * np.pi / hopf[1], None, None, (), (), None, None, notes)
@@ -213,13 +228,17 @@ def path(
     notes = list(d.notes)
     if diverged:
         notes.append(f"no bounded hunting at {vmax:g} m/s from the disturbance ({diverged})")
+        if searched and sim is not None:
+            notes.append(f"the hunting is simulated at {top:.3f} m/s, the highest speed tried that keeps the track")
+    if searched:
+        settings["on_track"] = searched
     failed = any("does not converge" in n for n in notes)
     settings["hunting_not_periodic"] = bool(sim is not None and (sim.kind != "periodic" or failed))
     if sim is not None:
         settings["hunting_motion"] = sim.to_dict()
     if settings["hunting_not_periodic"]:
         notes.append(
-            f"the hunting motion simulated at {vmax:g} m/s ({1e3 * sim.amplitude:.2f} mm) is "
+            f"the hunting motion simulated at {top:g} m/s ({1e3 * sim.amplitude:.2f} mm) is "
             + ("quasi-periodic" if sim.kind != "periodic" else "not a periodic orbit the shooting converges to")
         )
     hunting = dict(hunting or {})
@@ -227,26 +246,46 @@ def path(
     extra, w = (), None
     if quasi and not hunting.pop("off", False):
         hunting.setdefault("ghost", sim.kind == "periodic")  # a cycle's fold ghost; not a torus' drift
-        w = walk(vehicle, vmin, vmax, step, disturbance=disturbance, **hunting)
+        w = walk(vehicle, vmin, top, step, disturbance=disturbance, **hunting)
         settings["hunting_walk"] = w  # JSON by its to_dict(); its state starts the checks on the hunting
         extra = tuple(
             CyclePoint(p.speed, p.amplitude, p.period, True, "quasi-periodic", p.amplitudes, p.settled)
             for p in w.points
         )
-        if w.section is not None and w.section.period:
+        resolution = step / 2 ** hunting.get("refine", 4)
+        if hopf_is_walk(d, w, resolution):  # the walk's hunting is the Hopf branch's stable part: no second branch
+            hv = hopf_lowest(d)[0]
+            notes.append(
+                f"the hunting kept down to {w.lowest:.3f} m/s by constant-speed simulations is the stable part of "
+                f"the branch from the Hopf point (its lowest stable orbit {hv:.3f} m/s): no hunting branch is started"
+            )
+        elif w.section is not None and w.section.period:
             try:
                 cyc = (w.section.centre, w.section.period, w.lowest)
                 # its fold lies below the walk's lowest speed; above it the branch is the walk's (unstable
                 # beyond a Neimark-Sacker point), followed only two steps up: on S1002/60E1 its unstable
                 # part creeps along the contact point's jump (0.22 mm at 39 m/s) in ever smaller steps
-                top = min(vmax, w.lowest + 2 * step)
-                d = combine(d, diagram(system, vmin, top, cycle=cyc, follow_hopf=False, label="hunting", **kw))
+                upper = min(vmax, w.lowest + 2 * step)
+                d = combine(d, diagram(system, vmin, upper, cycle=cyc, follow_hopf=False, label="hunting", **kw))
             except RailhuntError as exc:
                 notes.append(f"{exc}: no periodic hunting orbit found at the lowest hunting speed {w.lowest:g} m/s")
-    pick = _pick(d, w, sim, step / 2 ** (hunting.get("refine", 4)))
-    reported, amplitude, kind = pick["speed"], pick["amplitude"], pick["kind"]
-    notes += pick["notes"]
-    small = pick["small_cycle"] or {}
+    chosen = pick(d, w, sim, step / 2 ** (hunting.get("refine", 4)))
+    reported, amplitude, kind = chosen["speed"], chosen["amplitude"], chosen["kind"]
+    notes += chosen["notes"]
+    small = chosen["small_cycle"] or {}
+    if reported is None and diverged and not d.orbits and w is None:  # no hunting, no branch: say so
+        kept = [v for v, what in (searched or []) if what != "leaves the track"]
+        below = (
+            f"; between the Hopf point and {vmax:g} m/s it falls below the floor up to {max(kept):.3f} m/s"
+            f" (the highest of {len(searched)} speeds tried that keeps the track while it settles)"
+            if kept
+            else ""
+        )
+        settings["no_hunting"] = (
+            f"no bounded hunting: the motion disturbed at {vmax:g} m/s leaves the track{below}, and no periodic "
+            f"orbit is found near the Hopf point {d.hopf_speed:.3f} m/s; the nonlinear critical speed is not "
+            "defined, the linear one (the Hopf point) is the only one"
+        )
     if notes:
         settings["note"] = "; ".join(notes)
     points = tuple(
