@@ -74,6 +74,7 @@ EXPORTS = (
     "contact_parameters",
     "wheelrail_creepages",
     "wheelrail_normal_forces",
+    "wheelrail_normal_force",
     "wheelrail_forces",
     "CURVING_ROWS",
     "curving_matrix",
@@ -218,6 +219,7 @@ def wheelrail_code(model: Model) -> dict:
     out = {"roles": roles}
     out["creepages"] = _printed([F.xi_x, F.xi_y, F.phi])
     out["normal"] = _printed(list(F.normal))
+    out["normal_wheel"] = _printed([F.normal_wheel])
     out["forces"] = _printed([F.lateral, F.yaw])
     out["depends"] = [(w.lateral, w.yaw, f"{w.lateral}_dot", f"{w.yaw}_dot", w.input) for w in model.wheelsets]
     return out

@@ -133,6 +133,31 @@ class Formulation:
         for _, n, _ in wheels.values():
             unit[n["sin_delta"] ** 2] = 1 - n["cos_delta"] ** 2
         self.normal = tuple(sp.factor(sp.expand(sp.together(sol[N])).subs(unit)) for N in (NL, NR))
+        self.normal_wheel = self._normal_wheel(S)
+
+    def _normal_wheel(self, S):
+        """One wheel's normal force in the form of its own and the other wheel's quantities (mirror symmetry).
+
+        The wheelset mirrored in its vertical centre plane swaps the wheels and reverses lateral forces, so
+        N_right is N_left with left and right swapped and F_y -> -F_y. Written with each wheel's signed lateral
+        force sigma_i F_y,i (``w_side_Fy``), one expression gives both wheels' normal forces from arrays that
+        stack the wheels (the other wheel's quantities: the same arrays reversed); checked here to be both.
+        """
+        left, right = self.wheels["left"][1], self.wheels["right"][1]
+        own = {"Fy": S("side_Fy", **_R), "r": self.r, "cos_delta": self.cos, "sin_delta": self.sin, "e_c": self.e_c}
+        other = {k: S(f"{k}_other", **_R) for k in ("r", "cos_delta", "sin_delta", "e_c")}
+        other["Fy"] = S("side_Fy_other", **_R)
+        sub = {left[k]: own[k] for k in own} | {right[k]: other[k] for k in other}
+        sub[left["Fy"]], sub[right["Fy"]] = own["Fy"], -other["Fy"]
+        expr = self.normal[0].subs(sub, simultaneous=True)
+        for side, tag, mate in ((1, "left", "right"), (-1, "right", "left")):
+            back = {own[k]: self.wheels[tag][1][k] for k in own} | {other[k]: self.wheels[mate][1][k] for k in other}
+            back[own["Fy"]] = side * self.wheels[tag][1]["Fy"]
+            back[other["Fy"]] = -side * self.wheels[mate][1]["Fy"]
+            target = self.normal[0 if side == 1 else 1]
+            if sp.simplify(expr.subs(back, simultaneous=True) - target) != 0:
+                raise ModelError(f"the normal force of one wheel is not the {tag} wheel's (mirror symmetry)")
+        return expr
 
 
 @functools.cache

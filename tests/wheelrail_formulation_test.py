@@ -101,7 +101,8 @@ def test_paper_law_spin_and_gravity_stiffness_by_hand():
 
 
 def test_normal_forces_balance_the_axle_load_and_the_roll_moment():
-    """The generated normal forces: vertical sum 2 Q and no roll moment about the axle centre."""
+    """The generated normal forces: vertical sum 2 Q and no roll moment about the axle centre; the one-wheel form
+    (``wheelrail_normal_force``, the mirror image for the right wheel) gives the same two forces."""
     mod = railhunt.load_model("coach17").module
     rng = np.random.default_rng(3)
     for _ in range(20):
@@ -118,6 +119,11 @@ def test_normal_forces_balance_the_axle_load_and_the_roll_moment():
         assert e[0] * ZL - e[1] * ZR + r[0] * YL + r[1] * YR == pytest.approx(0.0, abs=1e-9 * Q)
         lat, _ = mod.wheelrail_forces(np.array([1.0, -1.0]), np.array([NL, NR]), 0.0, Fy, 0.0, c, s, e)
         assert lat == pytest.approx([YL, YR], rel=1e-12)
+        # the one-wheel form the runtime calls, on both wheels stacked (the other wheel: the arrays reversed)
+        side = np.array([1.0, -1.0])
+        sF = side * Fy
+        N = mod.wheelrail_normal_force(Q, sF, sF[::-1], r, r[::-1], c, s, c[::-1], s[::-1], e, e[::-1])
+        assert N == pytest.approx([NL, NR], rel=1e-12)
 
 
 def test_creepages_by_hand():

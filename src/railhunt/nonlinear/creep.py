@@ -20,7 +20,7 @@ import numpy as np
 
 from railhunt.errors import RailhuntError
 
-__all__ = ["LAWS", "kalker_linear", "shen_hedrick_elkins", "polach", "creep_forces"]
+__all__ = ["LAWS", "kalker_linear", "shen_hedrick_elkins", "polach", "polach_creepage", "creep_forces"]
 
 
 def kalker_linear(xi_x, xi_y, phi, N=None, *, f11, f22, f23=0.0, f33=0.0, mu=None):
@@ -99,6 +99,32 @@ def _saturate(Fx, Fy, Mz, N, mu):
     return Fx * reduced, Fy * reduced, Mz * reduced
 
 
+def polach_creepage(xi_x, xi_y, phi, semi_axes=None):
+    """The parts of Polach's law that do not depend on the normal force: its lateral and total creepage.
+
+    With the semi-axes (Polach's spin formula) the lateral creepage is the spin-corrected ``xi_y + a phi``
+    where it is not larger than ``xi_y`` in magnitude, else ``xi_y``, and the total creepage their resultant with
+    ``xi_x``; computed once, they serve every evaluation of :func:`polach` at the same creepages (``creepage=``).
+
+    Parameters
+    ----------
+    xi_x, xi_y, phi : numpy.ndarray
+        As :func:`kalker_linear`.
+    semi_axes : (float, float), optional
+        Semi-axes a, b of the contact ellipse, m (None: no spin formula, nothing to compute).
+
+    Returns
+    -------
+    tuple or None
+        ``(sy_c, s_c)``, or None without the semi-axes.
+    """
+    if semi_axes is None:
+        return None
+    sy_c = xi_y + phi * float(semi_axes[0])
+    sy_c = np.where(np.abs(sy_c) <= np.abs(xi_y), sy_c, xi_y)
+    return sy_c, np.hypot(xi_x, sy_c)
+
+
 def polach(
     xi_x,
     xi_y,
@@ -116,6 +142,8 @@ def polach(
     friction_ratio=1.0,
     friction_decay=0.0,
     speed=None,
+    creepage=None,
+    lateral_only=False,
 ):
     """Polach's creep forces: a closed-form approximation of the saturated tangential force.
 
@@ -155,6 +183,10 @@ def polach(
         A and B of the falling friction (1 and 0: constant friction).
     speed : float, optional
         Running speed (m/s), needed only with falling friction.
+    creepage : tuple, optional
+        :func:`polach_creepage` of the same creepages and semi-axes, computed once for several normal forces.
+    lateral_only : bool, optional
+        Compute only ``Fy`` (``Fx`` and ``Mz`` are None): the normal-force balance needs no more.
 
     Returns
     -------
@@ -174,10 +206,10 @@ def polach(
         raise RailhuntError("polach: falling friction needs the running speed (speed=...)")
     spin_formula = semi_axes is not None
     gx = f11 * xi_x
+    s_c = None
     if spin_formula:
         a, b = float(semi_axes[0]), float(semi_axes[1])
-        sy_c = xi_y + phi * a
-        sy_c = np.where(np.abs(sy_c) <= np.abs(xi_y), sy_c, xi_y)
+        sy_c, s_c = polach_creepage(xi_x, xi_y, phi, semi_axes) if creepage is None else creepage
         gy = f22 * xi_y
     else:
         num = f23 * phi  # an unloaded wheel (N = 0, so f22 = 0 with the point coefficients) has no spin creepage
@@ -185,9 +217,9 @@ def polach(
         gy = f22 * sy_c
     linear = np.hypot(gx, gy)  # = f s of Polach, f the coefficient along the creepage
     mu_eff = mu
-    if spin_formula or falling:
-        s_c = np.hypot(xi_x, sy_c)
     if falling:
+        if s_c is None:
+            s_c = np.hypot(xi_x, sy_c)
         mu_eff = mu * ((1.0 - friction_ratio) * np.exp(-friction_decay * s_c * float(speed)) + friction_ratio)
     limit = mu_eff * N
     # F / (f s) as a function of eps alone, (k_a eps / (1 + (k_a eps)^2) + arctan(k_s eps)) / (2 eps): finite
@@ -196,10 +228,12 @@ def polach(
     ke = eps if k_a == 1.0 else k_a * eps
     scale = (ke / (1.0 + ke * ke) + np.arctan(eps if k_s == 1.0 else k_s * eps)) / (2.0 * eps)
     neg = -scale
-    Fx = neg * gx
     Fy = neg * gy
     if spin_formula:
         Fy = Fy + _polach_spin(s_c, phi, limit, f23, a, b)
+    if lateral_only:
+        return None, Fy, None
+    Fx = neg * gx
     Mz = f23 * xi_y
     if not (isinstance(f33, float) and f33 == 0.0):
         Mz = Mz - np.asarray(f33) * phi

@@ -120,11 +120,12 @@ def wheelset_parameters(model, params) -> dict[str, np.ndarray]:
 
 def _formulation(model):
     mod = model.module
-    fns = tuple(getattr(mod, n, None) for n in ("wheelrail_creepages", "wheelrail_normal_forces", "wheelrail_forces"))
+    names = ("wheelrail_creepages", "wheelrail_normal_force", "wheelrail_forces")
+    fns = tuple(getattr(mod, n, None) for n in names)
     if any(f is None for f in fns):
         import railhunt.generated.coach17 as reference  # the formulation is the same in every generated module
 
-        fns = (reference.wheelrail_creepages, reference.wheelrail_normal_forces, reference.wheelrail_forces)
+        fns = tuple(getattr(reference, n) for n in names)
     return fns
 
 

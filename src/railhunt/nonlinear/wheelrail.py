@@ -1,7 +1,7 @@
 """Wheel-rail forces of a vehicle's wheelsets: contact geometry, creep law, and the generated formulation.
 
 The formulation is derived once, symbolically, in ``derivation/wheelrail.py`` and emitted into every
-generated module (``wheelrail_creepages``, ``wheelrail_normal_forces``, ``wheelrail_forces``,
+generated module (``wheelrail_creepages``, ``wheelrail_normal_force``, ``wheelrail_forces``,
 ``contact_parameters``): rigid contact with the wheelset's lift and roll following the geometry (True &
 Jensen, 1994; Iwnicki (ed.), *Handbook of Railway Vehicle Dynamics*, 2006), creepages in the contact
 plane with the spin of the rolling and (for Kalker's law) of the yaw rate (Shen, Hedrick & Elkins, 1983;
@@ -53,7 +53,7 @@ from scipy.interpolate import PchipInterpolator
 
 from railhunt.contact.pointwise import point_creep
 from railhunt.errors import RailhuntError
-from railhunt.nonlinear.creep import LAWS
+from railhunt.nonlinear.creep import LAWS, polach_creepage
 
 __all__ = [
     "Geometry",
@@ -454,7 +454,7 @@ class WheelRail:
     its input; ``Q``, ``e``, ``r0`` per wheelset (wheel load N, half gauge m, nominal radius m);
     ``yaw_spin`` (1 where the spin has the yaw rate, 0 for the paper's law) and ``yaw_stiffness``
     (N m/rad, the linear law's k_gpsi) per wheelset; ``formulation`` the generated module's
-    ``(wheelrail_creepages, wheelrail_normal_forces, wheelrail_forces)``.
+    ``(wheelrail_creepages, wheelrail_normal_force, wheelrail_forces)``.
 
     Attributes
     ----------
@@ -491,7 +491,7 @@ class WheelRail:
     yaw_stiffness : numpy.ndarray or float
         The linear law's k_gpsi per wheelset, N m/rad.
     formulation : tuple or None
-        The generated module's (wheelrail_creepages, wheelrail_normal_forces, wheelrail_forces).
+        The generated module's (wheelrail_creepages, wheelrail_normal_force, wheelrail_forces).
     normal_iterations : int
         Fixed-point iterations of the normal forces with the creep forces' vertical components.
     coefficient_mode : str
@@ -607,17 +607,17 @@ class WheelRail:
             v = np.asarray(v, dtype=float)
             if v.ndim:
                 v = v[..., None]
-        creepages, normal_forces, contact_forces = self.formulation
+        creepages, normal_force, contact_forces = self.formulation
         u = y if eta_w is None else y - eta_w
         g, extra, kc = self.geometry.point(u)  # r_L, r_R, delta_L, delta_R; e_L, e_R, d roll / du; creep rows
         r, d = g[:2], g[2:]
         c, sn = np.cos(d), np.sin(d)
         side = self._side[u.ndim]
         if extra is None:
-            e_c, e_l, e_r, roll_rate = self.e, self.e, self.e, 0.0
+            e_c, e_o, roll_rate = self.e, self.e, 0.0
         else:
             e_c, roll_rate = extra[:2], extra[2] * yd
-            e_l, e_r = e_c[0], e_c[1]
+            e_o = e_c[::-1]
         spin = self.yaw_spin if self._spin else 0.0
         xi_x, xi_y, phi = creepages(side, v, yd, psi, psid, roll_rate, r, c, sn, e_c, self.r0, spin)
         opts = self.law_options
@@ -631,10 +631,16 @@ class WheelRail:
             coefficients = self._point_coefficients(sk, N)
         else:
             coefficients = self._law_coefficients
-        Fx, Fy, Mz = law(xi_x, xi_y, phi, N, mu=self.mu, **coefficients, **opts)
         again = vary or self.law != "linear"  # the law depends on N: through the coefficients or the saturation
+        if self.law == "polach":  # its N-independent part once; the balance needs only F_y
+            opts = {**opts, "creepage": polach_creepage(xi_x, xi_y, phi, opts.get("semi_axes"))}
+            first = {**opts, "lateral_only": True}
+        else:
+            first = opts
+        Fx, Fy, Mz = law(xi_x, xi_y, phi, N, mu=self.mu, **coefficients, **(first if again else opts))
         for _ in range(int(self.normal_iterations) if again else 1):
-            N = np.array(normal_forces(self.Q, Fy[0], Fy[1], r[0], r[1], c[0], sn[0], c[1], sn[1], e_l, e_r))
+            sF = side * Fy  # the wheels stacked: the other wheel's quantities are the same arrays reversed
+            N = normal_force(self.Q, sF, sF[::-1], r, r[::-1], c, sn, c[::-1], sn[::-1], e_c, e_o)
             if again:  # the law sees the normal forces it is combined with: |F| <= mu N holds
                 if vary:
                     coefficients = self._point_coefficients(sk, N)
