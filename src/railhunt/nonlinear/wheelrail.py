@@ -532,6 +532,7 @@ class WheelRail:
             raise RailhuntError("WheelRail needs the generated formulation (a model module with wheelrail_forces)")
         if int(self.normal_iterations) < 1:
             raise RailhuntError(f"normal_iterations must be at least 1, got {self.normal_iterations!r}")
+        object.__setattr__(self, "_Q2", np.ascontiguousarray(np.broadcast_to(self.Q, (2, np.size(self.iy)))))
         object.__setattr__(self, "_inv_r0", 1.0 / np.asarray(self.r0, dtype=float))
         object.__setattr__(self, "_xidx", np.concatenate([self.iy, self.ipsi, self.n + self.iy, self.n + self.ipsi]))
         object.__setattr__(self, "_side", {d: np.array([1.0, -1.0]).reshape((2,) + (1,) * d) for d in range(4)})
@@ -617,7 +618,10 @@ class WheelRail:
             e_c, e_o, roll_rate = self.e, self.e, 0.0
         else:
             e_c, roll_rate = extra[:2], extra[2] * yd
-            e_o = e_c[::-1]
+            e_o = e_c[::-1].copy()
+        # the other wheel's quantities, contiguous (a reversed view would slow every operation on it)
+        r_o, c_o, sn_o = r[::-1].copy(), c[::-1].copy(), sn[::-1].copy()
+        Q = self._Q2 if u.ndim == 1 else self.Q
         spin = self.yaw_spin if self._spin else 0.0
         xi_x, xi_y, phi = creepages(side, v, yd, psi, psid, roll_rate, r, c, sn, e_c, self.r0, spin)
         opts = self.law_options
@@ -640,7 +644,7 @@ class WheelRail:
         Fx, Fy, Mz = law(xi_x, xi_y, phi, N, mu=self.mu, **coefficients, **(first if again else opts))
         for _ in range(int(self.normal_iterations) if again else 1):
             sF = side * Fy  # the wheels stacked: the other wheel's quantities are the same arrays reversed
-            N = normal_force(self.Q, sF, sF[::-1], r, r[::-1], c, sn, c[::-1], sn[::-1], e_c, e_o)
+            N = normal_force(Q, sF, sF[::-1].copy(), r, r_o, c, sn, c_o, sn_o, e_c, e_o)
             if again:  # the law sees the normal forces it is combined with: |F| <= mu N holds
                 if vary:
                     coefficients = self._point_coefficients(sk, N)
