@@ -116,13 +116,17 @@ def polach_creepage(xi_x, xi_y, phi, semi_axes=None):
     Returns
     -------
     tuple or None
-        ``(sy_c, s_c)``, or None without the semi-axes.
+        ``(sy_c, s_c, s_c 8 / (3 k_M a))`` (the last the spin formula's eps_M times mu N / f23, see
+        :func:`_polach_spin`), or None without the semi-axes.
     """
     if semi_axes is None:
         return None
-    sy_c = xi_y + phi * float(semi_axes[0])
+    a, b = float(semi_axes[0]), float(semi_axes[1])
+    sy_c = xi_y + phi * a
     sy_c = np.where(np.abs(sy_c) <= np.abs(xi_y), sy_c, xi_y)
-    return sy_c, np.hypot(xi_x, sy_c)
+    s_c = np.hypot(xi_x, sy_c)
+    k_m = 1.0 + 6.3 * (1.0 - math.exp(-a / b))
+    return sy_c, s_c, s_c * (8.0 / (3.0 * k_m * a))
 
 
 def polach(
@@ -208,8 +212,7 @@ def polach(
     gx = f11 * xi_x
     s_c = None
     if spin_formula:
-        a, b = float(semi_axes[0]), float(semi_axes[1])
-        sy_c, s_c = polach_creepage(xi_x, xi_y, phi, semi_axes) if creepage is None else creepage
+        sy_c, s_c, spin_scale = polach_creepage(xi_x, xi_y, phi, semi_axes) if creepage is None else creepage
         gy = f22 * xi_y
     else:
         num = f23 * phi  # an unloaded wheel (N = 0, so f22 = 0 with the point coefficients) has no spin creepage
@@ -230,7 +233,7 @@ def polach(
     neg = -scale
     Fy = neg * gy
     if spin_formula:
-        Fy = Fy + _polach_spin(s_c, phi, limit, f23, a, b)
+        Fy = Fy - _polach_spin(spin_scale, phi, limit, f23)
     if lateral_only:
         return None, Fy, None
     Fx = neg * gx
@@ -240,19 +243,20 @@ def polach(
     return Fx, Fy, Mz * scale
 
 
-def _polach_spin(s_c, phi, limit, f23, a, b):
-    """Polach's (1999, eq. 12-16) additional lateral force from spin, written with f23 = G (ab)^(3/2) c23.
+def _polach_spin(spin_scale, phi, limit, f23):
+    """Polach's (1999, eq. 12-16) additional lateral force from spin, with the sign reversed, written with
+    f23 = G (ab)^(3/2) c23 and ``spin_scale = s_c 8 / (3 k_M a)`` (:func:`polach_creepage`).
 
     Polach's ``F_yS = -(9/16) a mu N k_M [eps_M (-d^3/3 + d^2/2 - 1/6) + sqrt((1 - d^2)^3)/3] phi / s_c``,
     ``d = (eps_M^2 - 1)/(eps_M^2 + 1)``, ``eps_M = 8 f23 s_c / (3 k_M a mu N)``, ``k_M = 1 + 6.3 (1 - exp(-a/b))``,
     simplifies exactly: with ``w = 1/(1 + eps_M^2)``, ``d = 1 - 2w`` and ``1 - d^2 = 4 eps_M^2 w^2``, the bracket
     is ``eps_M (2/3) w^2``, so that ``F_yS = -f23 phi / (1 + eps_M^2)^2``: Kalker's linear spin force, reduced as
-    the creepage saturates the contact (no division by s_c; a test checks it against Polach's form).
+    the creepage saturates the contact (no division by s_c; a test checks it against Polach's form). Returns
+    ``-F_yS``.
     """
-    k_m = 1.0 + 6.3 * (1.0 - math.exp(-a / b))
-    e = s_c * ((8.0 / (3.0 * k_m * a)) * f23) / limit
+    e = spin_scale * f23 / limit
     P = 1.0 + e * e
-    return -(f23 * phi) / (P * P)
+    return (f23 * phi) / (P * P)
 
 
 #: The creep laws by name (the CLI's ``--creep``).

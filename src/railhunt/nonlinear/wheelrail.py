@@ -239,7 +239,7 @@ class WheelRail:
         if self.law == "polach" and opts.get("friction_ratio", 1.0) != 1.0:
             opts = {**opts, "speed": float(np.mean(v))}
         law = LAWS[self.law]
-        N = self.Q / c  # the first guess: the static load along each normal
+        N = Q / c  # the first guess: the static load along each normal
         vary = self._vary
         if vary:
             sk = self._point.rows(kc, u.ndim)
