@@ -147,6 +147,24 @@ def test_polach_spin_is_polachs_formula():
     assert creep.polach(0.0, 0.0, 0.1, N, mu=mu, semi_axes=(a, b), **f)[1] == pytest.approx(-f["f23"] * 0.1)
 
 
+def test_polach_with_its_creepage_once_and_lateral_only_is_the_same_law():
+    """The kernel's reuse of Polach's N-independent creepage and its F_y-only first call give the law's own
+    numbers, bit for bit, at any normal force (one implementation, two entries)."""
+    a, b, mu = 4.4e-3, 9.0e-3, 0.3
+    rng = np.random.default_rng(5)
+    xi_x, xi_y, phi = rng.normal(size=(3, 2, 4)) * np.array([[[2e-3]], [[2e-3]], [[0.5]]])
+    pre = creep.polach_creepage(xi_x, xi_y, phi, (a, b))
+    assert creep.polach_creepage(xi_x, xi_y, phi, None) is None
+    for N in (5e4, rng.uniform(1e4, 9e4, (2, 4))):
+        f = dict(f11=1.2e7 * np.ones((2, 4)), f22=9.9e6, f23=1.9e4, f33=0.0, mu=mu, semi_axes=(a, b), k_a=0.8, k_s=0.5)
+        plain = creep.polach(xi_x, xi_y, phi, N, **f)
+        reused = creep.polach(xi_x, xi_y, phi, N, creepage=pre, **f)
+        lateral = creep.polach(xi_x, xi_y, phi, N, creepage=pre, lateral_only=True, **f)
+        for p, q in zip(plain, reused):
+            assert np.array_equal(p, q)
+        assert lateral[0] is None and lateral[2] is None and np.array_equal(lateral[1], plain[1])
+
+
 def test_structured_jacobian_equals_central_differences(coach):
     """The vectorised Jacobian of one force evaluation equals central differences of the whole right-hand side,
     and its time derivative (sine track, speed ramp) a difference in time."""
