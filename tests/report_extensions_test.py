@@ -19,7 +19,7 @@ import railhunt
 from railhunt.errors import RailhuntError
 from railhunt.nonlinear.assessment import StabilityAssessment
 from railhunt.nonlinear.bifurcation import CyclePoint, NonlinearCriticalSpeed
-from railhunt.reproduction import hunting
+from railhunt.reproduction import hunting, hunting_tables
 from railhunt.reproduction.claims import Claim, judge_nonlinear
 from railhunt.reproduction.hunting_tables import hunting_sections
 
@@ -84,8 +84,12 @@ def fake(monkeypatch):
     return calls
 
 
+def _section(sections, word):
+    return next(s for s in sections if word in s["title"])
+
+
 def _rows(sections, word):
-    return next(s for s in sections if word in s["title"])["rows"]
+    return _section(sections, word)["rows"]
 
 
 def test_the_tables_show_the_computed_numbers(coach, fake):
@@ -93,18 +97,18 @@ def test_the_tables_show_the_computed_numbers(coach, fake):
     results = hunting.gather_hunting(m, p, table=None, mode="full")
     assert [h.contact for h in results] == ["conical", "S1002/60E1"]
     assert [c[0] for c in fake["continuation"]] == ["conical", "S1002/60E1"]
-    assert fake["continuation"][0][1] == hunting.CONTINUATION
+    assert [c[1] for c in fake["continuation"]] == [hunting.CONTINUATION[c] for c in HOPF]
     sections = hunting_sections(results)
     summary = {r[0]: r for r in _rows(sections, "linear against the nonlinear")}
-    for contact in HOPF:
+    for contact in HOPF:  # no path following (the fake report's BIFURCATION is empty): the continuation's fold
         row = summary[contact]
         assert row[1].startswith(f"{HOPF[contact]:.2f} m/s")
-        assert row[2].startswith(f"{FOLD[contact]:.2f} m/s") and "cycle 1.23 mm at the fold" in row[2]
-        assert row[3].startswith(f"{RAMP[contact]:.2f} m/s")
-        assert row[4] == f"{(RAMP[contact] / FOLD[contact] - 1) * 100:+.1f} %"
-        assert row[5] == f"{FOLD[contact] / HOPF[contact]:.3f} (continuation)"
-    assert summary["conical"][2].endswith("at the fold")
-    assert summary["S1002/60E1"][2].endswith(
+        assert row[2].startswith("not computed") and row[4] == "-" and row[6] == "-"
+        assert row[3].startswith(f"{FOLD[contact]:.2f} m/s") and "its lowest cycle 1.23 mm" in row[3]
+        assert row[5].startswith(f"{RAMP[contact]:.2f} m/s")
+        assert row[7] == f"{FOLD[contact] / HOPF[contact]:.3f} (continuation)"
+    assert summary["conical"][3].endswith("its lowest cycle 1.23 mm")
+    assert summary["S1002/60E1"][3].endswith(
         "not settled within the windows (a slow decay or a small cycle); lowest settled cycle: 3.10 mm at 30.00 m/s"
     )
     cycles = _rows(sections, "stable limit cycles")
@@ -122,6 +126,80 @@ def test_the_tables_show_the_computed_numbers(coach, fake):
     assert [a["factor"] for a in data[1]["assessments"]] == [0.9, 1.1]
 
 
+#: Sentinel path-following speeds: on conical wheels a fold (the ramp at the fold's amplitude 1.6 % below it,
+#: the continuation 3.26 m/s above, beyond its 0.31 m/s); on S1002/60E1 a quasi-periodic walk (the
+#: continuation within its 0.16 m/s, the ramp at the walk's floor 9.7 % below).
+PATH = {"conical": 20.2, "S1002/60E1": 27.7}
+
+
+def _paths():
+    settings = {"floor": 2e-4}
+    walk = types.SimpleNamespace(settings=settings, lost=27.6, to_dict=lambda: {"settings": settings, "lost": 27.6})
+    return {
+        "conical": NonlinearCriticalSpeed(
+            "path", HOPF["conical"], PATH["conical"], folds=(PATH["conical"],), hopf_criticality="subcritical",
+            critical_amplitude=1.1e-3, critical_kind="periodic",
+        ),
+        "S1002/60E1": NonlinearCriticalSpeed(
+            "path", HOPF["S1002/60E1"], PATH["S1002/60E1"], settings={"hunting_walk": walk}, folds=(30.5,),
+            hopf_criticality="supercritical", critical_amplitude=3.5e-4, critical_kind="quasi-periodic",
+        ),
+    }  # fmt: skip
+
+
+def test_with_the_path_following_the_cross_checks_report_against_it(coach, fake):
+    """The path following's speed is the report's: the assessment speeds are its factors, and each
+    cross-check is reported against it (percentages by hand from the sentinels)."""
+    m, p = coach
+    results = hunting.gather_hunting(m, p, table=None, mode="full", path=_paths())
+    assert [h.basis for h in results] == ["path", "path"]
+    assert [h.nonlinear_critical_speed for h in results] == [PATH["conical"], PATH["S1002/60E1"]]
+    speeds = {(name, round(v, 6)) for name, v, _ in fake["simulate"]}
+    assert speeds == {(c, round(f * PATH[c], 6)) for c in PATH for f in (0.9, 1.1)}
+    summary = {r[0]: r for r in _rows(hunting_sections(results), "linear against the nonlinear")}
+    # the fake ramp's envelope: (vstart, 3 mm), (RAMP, 1 mm), (vend, 0.1 mm); the loss is the first peak below
+    at_definition = {"conical": RAMP["conical"], "S1002/60E1": hunting.RAMPS["S1002/60E1"]["vend"]}
+    thresholds = {"conical": "the fold's amplitude, 1.10 mm", "S1002/60E1": "the walk's floor, 0.20 mm"}
+    for c in PATH:
+        row = summary[c]
+        assert row[2].startswith(f"{PATH[c]:.2f} m/s") and results[0].path.critical_kind in summary["conical"][2]
+        assert row[4] == f"{(FOLD[c] / PATH[c] - 1) * 100:+.1f} %"
+        pct = (at_definition[c] / PATH[c] - 1) * 100
+        assert row[6] == (
+            f"{(RAMP[c] / PATH[c] - 1) * 100:+.1f} % (half the settled amplitude); {at_definition[c]:.2f} m/s, "
+            f"{pct:+.1f} % (below {thresholds[c]})"
+        )
+        assert row[7] == f"{PATH[c] / HOPF[c]:.3f} (path)"
+    odd = hunting_tables.disagreements(results)
+    assert len(odd) == 2
+    assert odd[0].startswith("conical: the stepped continuation lies +3.257 m/s from 20.200 m/s")
+    assert (
+        odd[1]
+        == f"S1002/60E1: the ramp at the definition's loss amplitude lies {(25.0 / 27.7 - 1) * 100:+.2f} % from it"
+    )
+    intro = _section(hunting_sections(results), "linear against the nonlinear")["intro"]
+    assert "Where they disagree: " + "; ".join(odd) + "." in intro
+    data = json.loads(json.dumps([h.to_dict() for h in results]))
+    assert data[1]["against_path"]["ramp_at_definition"]["criterion"] == "walk floor"
+    assert data[0]["against_path"]["ramp_at_definition"]["criterion"] == "fold amplitude"
+    claim = Claim("sec7-nonlinear", "section 7", "text", "linear > non-linear", "-", "-", "cannot be checked", "x")
+    judged = judge_nonlinear([claim], results)[0]
+    assert judged.verdict == "agrees" and f"{PATH['S1002/60E1']:.2f} m/s (path)" in judged.railhunt
+
+
+def test_the_ramp_is_read_at_the_definitions_loss_only_where_it_has_one():
+    """A fold's amplitude, or a walk's floor; a supercritical periodic result has neither: None."""
+    env = {"speed": np.array([30.0, 28.0, 26.0, 24.0]), "amplitude": np.array([3e-3, 1e-3, 3e-4, 1e-4])}
+    rmp = NonlinearCriticalSpeed("ramp", 30.0, 28.0, (), env)
+    paths = _paths()
+    assert hunting.ramp_at_definition(rmp, paths["conical"])["speed"] == 28.0  # the first peak below 1.1 mm
+    assert hunting.ramp_at_definition(rmp, paths["S1002/60E1"])["speed"] == 24.0  # the first below 0.2 mm
+    supercritical = NonlinearCriticalSpeed("path", 30.0, 30.0, critical_amplitude=0.0, critical_kind="periodic")
+    assert hunting.ramp_at_definition(rmp, supercritical) is None
+    no_envelope = NonlinearCriticalSpeed("ramp", 30.0, 28.0)
+    assert hunting.ramp_at_definition(no_envelope, paths["S1002/60E1"]) is None
+
+
 def test_fast_leaves_the_s1002_continuation_out(coach, fake):
     m, p = coach
     results = hunting.gather_hunting(m, p, table=None, mode="fast")
@@ -132,7 +210,7 @@ def test_fast_leaves_the_s1002_continuation_out(coach, fake):
     speeds = sorted(v for name, v, _ in fake["simulate"] if name == "S1002/60E1")
     assert speeds == pytest.approx([0.9 * RAMP["S1002/60E1"], 1.1 * RAMP["S1002/60E1"]])
     row = {r[0]: r for r in _rows(hunting_sections(results), "linear against the nonlinear")}["S1002/60E1"]
-    assert row[2].startswith("not computed") and row[5].endswith("(ramp)")
+    assert row[3].startswith("not computed") and row[7].endswith("(ramp)")
     assert [c[0] for c in fake["ramp"]] == ["conical", "S1002/60E1"]
 
 
@@ -189,8 +267,8 @@ def test_the_real_computation_at_small_settings(coach, monkeypatch):
     from railhunt.reproduction.extensions import CONTACT
 
     m, p = coach
-    small = {**hunting.CONTINUATION, "vmin": 20.0, "vmax": 25.0, "step": 2.5, "refine": 1, "window": 1.0}
-    monkeypatch.setattr(hunting, "CONTINUATION", {**small, "max_windows": 3})
+    small = {**hunting.CONTINUATION["conical"], "vmin": 20.0, "vmax": 25.0, "step": 2.5, "refine": 1, "window": 1.0}
+    monkeypatch.setattr(hunting, "CONTINUATION", {c: {**small, "max_windows": 3} for c in hunting.CONTACTS})
     ramps = {c: {"vstart": 25.0, "vend": 22.0, "rate": 1.0, "settle": 2.0} for c in hunting.CONTACTS}
     monkeypatch.setattr(hunting, "RAMPS", ramps)
     monkeypatch.setattr(hunting, "ASSESSMENT", {**hunting.ASSESSMENT, "duration": 6.0})

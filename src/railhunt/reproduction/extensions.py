@@ -2,14 +2,15 @@
 
 Each section is computed once here (numbers as data) and drawn by the plotting functions of
 :mod:`railhunt.io.plots_contact`, :mod:`railhunt.io.plots_comfort` and :mod:`railhunt.io.nonlinear`.
-Sources: EN 15302 (conicity), Kalker 1990 (creep coefficients), EN 12299 and Sperling (comfort). The
-nonlinear hunting (:mod:`railhunt.reproduction.hunting`: Hopf point, continuation, ramp and EN 14363 on
-conical wheels and on S1002/60E1) is computed unless ``quick`` or ``nonlinear="off"``, and with it the
-bifurcation diagram by path following (:func:`railhunt.nonlinear.critical.path`, the definition of the
-nonlinear critical speed): coach17 on conical wheels (``"fast"`` and ``"full"``, from the Hopf point) and
-on S1002/60E1 (``"full"``, as ``railhunt nonlinear critical-speed`` runs it: both branches, the small cycle
-from the Hopf point and the hunting motion simulated at the top speed and followed down by the walk of
-:mod:`railhunt.nonlinear.hunting`).
+Sources: EN 15302 (conicity), Kalker 1990 (creep coefficients), EN 12299 and Sperling (comfort). Unless
+``quick`` or ``nonlinear="off"``, the nonlinear hunting is computed: first the bifurcation diagram by path
+following (:func:`railhunt.nonlinear.critical.path`, the definition of the nonlinear critical speed), of
+coach17 on conical wheels (``"fast"`` and ``"full"``, from the Hopf point) and on S1002/60E1 (``"full"``,
+as ``railhunt nonlinear critical-speed`` runs it: both branches, the small cycle from the Hopf point and
+the hunting motion simulated at the top speed and followed down by the walk of
+:mod:`railhunt.nonlinear.hunting`); then its cross-checks (:mod:`railhunt.reproduction.hunting`: Hopf
+point, stepped continuation and ramp, each against the path following's speed, and EN 14363 at 0.9 and
+1.1 times it).
 """
 
 from __future__ import annotations
@@ -245,11 +246,11 @@ def gather_extras(model, params, critical_speed: float, *, quick: bool = False, 
     signal, spectral = _signal(model, params, FRF_FACTOR * critical_speed)
     sections = _contact_section(conicity, cp, ql) + _comfort_sections(response, curves, critical_speed)
     sections.append(_signal_section(signal, spectral, FRF_FACTOR * critical_speed))
-    hunting = gather_hunting(model, params, table, mode)
-    sections += hunting_sections(hunting)
-    diagrams = gather_bifurcation(model, params, table, mode)
+    diagrams = gather_bifurcation(model, params, table, mode)  # the definition first, then its cross-checks
     if diagrams:
         sections.append(bifurcation_section(diagrams))
+    hunting = gather_hunting(model, params, table, mode, path=diagrams)
+    sections += hunting_sections(hunting)
     return Extras(
         table, conicity, cp, ql, response, curves, critical_speed, signal, spectral, hunting, sections, diagrams
     )

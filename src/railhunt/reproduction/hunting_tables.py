@@ -1,10 +1,10 @@
-"""The report's tables and figures of the nonlinear hunting computed by :mod:`railhunt.reproduction.hunting`."""
+"""The report's tables and figures of the nonlinear hunting's cross-checks (:mod:`railhunt.reproduction.hunting`)."""
 
 from __future__ import annotations
 
 from railhunt.reproduction.hunting import ASSESSMENT, CONTACTS, CONTINUATION, RAMP_DISTURBANCE, ContactHunting
 
-__all__ = ["hunting_sections", "draw_hunting"]
+__all__ = ["hunting_sections", "draw_hunting", "disagreements"]
 
 
 def _speed(v: float | None) -> str:
@@ -18,7 +18,7 @@ def _fold_cell(h: ContactHunting) -> str:
     if not fold:
         return h.continuation.settings.get("note", "none in the range")
     cycles = sorted((b for b in h.continuation.branches if b.branch == "limit cycle"), key=lambda b: b.speed)
-    text = f"{_speed(fold)}, cycle {cycles[0].amplitude * 1e3:.2f} mm at the fold"
+    text = f"{_speed(fold)}, its lowest cycle {cycles[0].amplitude * 1e3:.2f} mm"
     if cycles[0].settled:
         return text
     settled = [b for b in cycles if b.settled]
@@ -26,18 +26,86 @@ def _fold_cell(h: ContactHunting) -> str:
     return f"{text}, not settled within the windows (a slow decay or a small cycle); lowest settled cycle: {lowest}"
 
 
+def _pct(c: dict | None) -> str:
+    return "-" if c is None else f"{c['percent']:+.1f} %"
+
+
+def _path_cell(h: ContactHunting) -> str:
+    if h.path is None:
+        return "not computed (build_report(..., nonlinear='full'))"
+    p = h.path
+    amp = "" if p.critical_amplitude is None else f", {p.critical_amplitude * 1e3:.2f} mm"
+    return f"{_speed(p.nonlinear_critical_speed)} ({p.critical_kind or 'periodic'}{amp})"
+
+
+def _ramp_cell(h: ContactHunting) -> str:
+    r = h.ramp.settings
+    return f"{_speed(h.ramp.nonlinear_critical_speed)} ({r['vstart']:g} to {r['vend']:g} m/s at {r['rate']:g} m/s^2)"
+
+
+def _ramp_against(checks: dict) -> str:
+    if checks["ramp"] is None:
+        return "-"
+    text = f"{_pct(checks['ramp'])} (half the settled amplitude)"
+    at = checks["ramp_at_definition"]
+    if at is not None:
+        where = "the fold's amplitude" if at["criterion"] == "fold amplitude" else "the walk's floor"
+        text += f"; {at['speed']:.2f} m/s, {_pct(at)} (below {where}, {at['threshold'] * 1e3:.2f} mm)"
+    return text
+
+
 def _summary_rows(results) -> list[tuple]:
     rows = []
     for h in results:
-        r = h.ramp.settings
         v_nl = h.nonlinear_critical_speed
         ratio = f"{v_nl / h.hopf_speed:.3f} ({h.basis})" if v_nl and h.hopf_speed else "-"
-        v_ramp = h.ramp.nonlinear_critical_speed
-        ramp_cell = f"{_speed(v_ramp)} ({r['vstart']:g} to {r['vend']:g} m/s at {r['rate']:g} m/s^2)"
-        fold = None if h.continuation is None else h.continuation.nonlinear_critical_speed
-        apart = f"{(v_ramp / fold - 1) * 100:+.1f} %" if v_ramp and fold else "-"
-        rows.append((h.contact, _speed(h.hopf_speed), _fold_cell(h), ramp_cell, apart, ratio, f"{h.seconds:.0f} s"))
+        checks = h.against_path()
+        cont = _pct(checks["continuation"])
+        row = (h.contact, _speed(h.hopf_speed), _path_cell(h), _fold_cell(h), cont, _ramp_cell(h))
+        rows.append(row + (_ramp_against(checks), ratio, f"{h.seconds:.0f} s"))
     return rows
+
+
+def disagreements(results) -> list[str]:
+    """Where a cross-check disagrees with the path following, one sentence per case.
+
+    The stepped continuation agrees when it lies within its bisection's resolution of the path
+    following's speed; the ramp (0.05 m/s^2) when, read at the definition's loss amplitude
+    (:func:`~railhunt.reproduction.hunting.ramp_at_definition`), it lies at or below it by at most 3 %
+    (issue 23: a ramp lags the loss, a slow passage).
+
+    Parameters
+    ----------
+    results : sequence of ContactHunting
+        From :func:`railhunt.reproduction.hunting.gather_hunting`.
+
+    Returns
+    -------
+    list of str
+        Empty where every cross-check agrees or there is no path following to compare with.
+    """
+    out = []
+    for h in results:
+        if h.path is None:
+            continue
+        checks, v = h.against_path(), h.path.nonlinear_critical_speed
+        cont = checks["continuation"]
+        if h.continuation is not None and cont is None:
+            out.append(f"{h.contact}: the stepped continuation found no hunting ({_fold_cell(h)})")
+        elif cont is not None:
+            c = h.continuation.settings
+            resolution = c["step"] / 2 ** c.get("refine", 4)
+            if abs(cont["difference"]) > resolution + 1e-9:
+                out.append(
+                    f"{h.contact}: the stepped continuation lies {cont['difference']:+.3f} m/s from {v:.3f} m/s, "
+                    f"beyond its resolution {resolution:.3f} m/s"
+                )
+        at = checks["ramp_at_definition"]
+        if at is None:
+            out.append(f"{h.contact}: the ramp's envelope does not fall below the definition's loss amplitude")
+        elif not -3.0 <= at["percent"] <= 1e-6:
+            out.append(f"{h.contact}: the ramp at the definition's loss amplitude lies {at['percent']:+.2f} % from it")
+    return out
 
 
 def _branch_rows(results) -> list[tuple]:
@@ -75,7 +143,7 @@ def _assessment_rows(results) -> list[tuple]:
 
 
 def hunting_sections(results) -> list[dict]:
-    """The report's tables of the nonlinear hunting: critical speeds, bifurcation points, EN 14363.
+    """The report's tables of the nonlinear hunting's cross-checks: critical speeds, stepped cycles, EN 14363.
 
     Parameters
     ----------
@@ -89,23 +157,32 @@ def hunting_sections(results) -> list[dict]:
     """
     if not results:
         return []
-    c = CONTINUATION
+    steps = "; ".join(
+        f"{name}: from {c['vmax']:g} m/s down in {c['step']:g} m/s steps, the loss bisected {c['refine']} times (to "
+        f"{c['step'] / 2 ** c['refine']:.2f} m/s), a motion of the leading wheelset below {c['floor'] * 1e3:g} mm no "
+        "hunting"
+        for name, c in CONTINUATION.items()
+    )
     contacts = "; ".join(f"{name}: {text}" for name, text in CONTACTS.items())
+    method = next(iter(CONTINUATION.values()))["method"]
+    odd = disagreements(results)
+    verdict = (
+        "Where they disagree: " + "; ".join(odd) + "."
+        if odd
+        else "Both cross-checks agree with the path following where it was computed."
+    )
     intro = (
         "Computed here: coach17 (Table 1), Shen-Hedrick-Elkins creep, mu = 0.3, model creep coefficients "
-        f"(chi = 190), integrated by {c['method']} (railhunt.nonlinear.simulate); {contacts}. Hopf: the "
-        "centred running's loss of stability (eigenvalues of the Jacobian at the centre). Continuation: from "
-        f"{c['vmax']:g} m/s down in {c['step']:g} m/s steps, each speed in {c['window']:g} s windows (at most "
-        f"{c['max_windows']}) until two agree within {c['tol'] * 100:g} %, the fold bisected {c['refine']} times "
-        f"(to {c['step'] / 2 ** c['refine']:.2f} m/s). Ramp: settled at the start speed from "
-        f"{RAMP_DISTURBANCE * 1e3:g} mm of both wheelsets of the leading bogie (on the hunting cycle), then a slow "
-        "deceleration (a fast one lags the fold: the oscillation dies out after it). "
-        "The ramp reports where the leading wheelset's peaks fall below half their settled amplitude (the "
-        "collapse of the hunting cycle), the continuation the lowest speed at which a motion of the leading "
-        f"wheelset above {c['floor'] * 1e3:g} mm neither settles to zero nor decays steadily within its windows "
-        "(a smaller motion counts as no hunting: on S1002/60E1 a small cycle of about 1 mm coexists with the "
-        "hunting cycle below its fold). Coarse but honest settings: the guide's page 'Nonlinear hunting' "
-        "(docs/guide/nonlinear.md) gives finer ones and the measured lag of a 0.5 m/s^2 ramp."
+        f"(chi = 190), integrated by {method} (railhunt.nonlinear.simulate); {contacts}. The nonlinear critical "
+        "speed is the path following's (the section before: the lowest speed of sustained hunting on a "
+        "branch connected to the hunting mode); the brute-force methods are its cross-checks, each reported "
+        "against it. Hopf: the centred running's loss of stability (eigenvalues of the Jacobian at the centre). "
+        f"Stepped continuation (stable cycles only; each speed held until its windows settle): {steps}. Ramp: "
+        f"settled at the start speed from {RAMP_DISTURBANCE * 1e3:g} mm of both wheelsets of the leading bogie, then "
+        "a slow deceleration; its own reading is where the leading wheelset's peaks fall below half their settled "
+        "amplitude, and the same envelope is read again at the amplitude where the definition loses the hunting "
+        "(the fold's amplitude, or the floor of the constant-speed runs for a quasi-periodic hunting): a ramp lags "
+        f"that loss (a slow passage), so it lies below, by at most 3 % at this rate (issue 23). {verdict}"
     )
     sections = [
         {
@@ -114,11 +191,13 @@ def hunting_sections(results) -> list[dict]:
             "header": [
                 "contact",
                 "linear (Hopf)",
-                "nonlinear, continuation (fold)",
+                "nonlinear (path following)",
+                "stepped continuation",
+                "against the path",
                 "ramp",
-                "ramp against fold",
+                "ramp against the path",
                 "v_nl / v_Hopf",
-                "computing time",
+                "cross-checks' time",
             ],
             "rows": _summary_rows(results),
         }
@@ -127,12 +206,12 @@ def hunting_sections(results) -> list[dict]:
     if branch_rows:
         sections.append(
             {
-                "title": "Nonlinear hunting: the stable limit cycles of the bifurcation diagram",
+                "title": "Nonlinear hunting: the stable limit cycles of the stepped continuation",
                 "intro": "Half the peak-to-peak lateral displacement of each wheelset relative to the track, and the "
                 "leading wheelset's period. Settled: two consecutive windows agreed within the tolerance; 'no' "
                 "means the windows ran out first (a slow decay or a wandering cycle, counted as a cycle). The "
-                "unstable cycle between the fold and the Hopf point is not traced (simulation finds only stable "
-                "solutions).",
+                "unstable cycles are not traced (simulation finds only stable solutions): the path following's diagram "
+                "has them.",
                 "header": ["contact", "speed (m/s)", "amplitudes, wheelsets 1-4 (mm)", "period (s)", "settled"],
                 "rows": branch_rows,
             }
@@ -188,8 +267,8 @@ def draw_hunting(results, figs) -> dict[str, str]:
         what = f"coach17, {h.contact}, SHE creep, mu = 0.3"
         if h.continuation is not None:
             stem = f"bifurcation_{_stem(h.contact)}"
-            plot_bifurcation(h.continuation, figs / stem, f"{what}: bifurcation diagram")
-            out[stem] = f"nonlinear hunting, {h.contact}: bifurcation diagram (stable cycles, centred, fold, Hopf)"
+            plot_bifurcation(h.continuation, figs / stem, f"{what}: stepped continuation")
+            out[stem] = f"nonlinear hunting, {h.contact}: stepped continuation (stable cycles, centred, fold, Hopf)"
         r = h.ramp.settings
         stem = f"ramp_{_stem(h.contact)}"
         plot_ramp(h.ramp, figs / stem, f"{what}: deceleration ramp at {r['rate']:g} m/s^2")
