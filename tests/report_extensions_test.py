@@ -126,9 +126,10 @@ def test_the_tables_show_the_computed_numbers(coach, fake):
     assert [a["factor"] for a in data[1]["assessments"]] == [0.9, 1.1]
 
 
-#: Sentinel path-following speeds: on conical wheels a fold (the ramp at the fold's amplitude 1.6 % below it,
-#: the continuation 3.26 m/s above, beyond its 0.31 m/s); on S1002/60E1 a quasi-periodic walk (the
-#: continuation within its 0.16 m/s, the ramp at the walk's floor 9.7 % below).
+#: Sentinel path-following speeds: on conical wheels a fold (the ramp at the fold's amplitude and by its own
+#: reading 1.6 % below it, the continuation 3.26 m/s above, beyond its 0.31 m/s); on S1002/60E1 a
+#: quasi-periodic walk (the continuation within its 0.16 m/s, the ramp 4.2 % below by its own reading and
+#: 9.7 % at the walk's floor).
 PATH = {"conical": 20.2, "S1002/60E1": 27.7}
 
 
@@ -171,12 +172,12 @@ def test_with_the_path_following_the_cross_checks_report_against_it(coach, fake)
         )
         assert row[7] == f"{PATH[c] / HOPF[c]:.3f} (path)"
     odd = hunting_tables.disagreements(results)
-    assert len(odd) == 2
+    assert len(odd) == 3  # conical: the ramp 1.6 % below, both readings; S1002: the continuation within 0.16 m/s
     assert odd[0].startswith("conical: the stepped continuation lies +3.257 m/s from 20.200 m/s")
-    assert (
-        odd[1]
-        == f"S1002/60E1: the ramp at the definition's loss amplitude lies {(25.0 / 27.7 - 1) * 100:+.2f} % from it"
-    )
+    own = (RAMP["S1002/60E1"] / 27.7 - 1) * 100
+    assert odd[1] == f"S1002/60E1: the ramp's own reading (half its settled amplitude) lies {own:+.2f} % from it"
+    at = (25.0 / 27.7 - 1) * 100
+    assert odd[2] == f"S1002/60E1: the ramp at the definition's loss amplitude lies {at:+.2f} % from it"
     intro = _section(hunting_sections(results), "linear against the nonlinear")["intro"]
     assert "Where they disagree: " + "; ".join(odd) + "." in intro
     data = json.loads(json.dumps([h.to_dict() for h in results]))

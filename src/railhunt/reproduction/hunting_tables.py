@@ -70,9 +70,10 @@ def disagreements(results) -> list[str]:
     """Where a cross-check disagrees with the path following, one sentence per case.
 
     The stepped continuation agrees when it lies within its bisection's resolution of the path
-    following's speed; the ramp (0.05 m/s^2) when, read at the definition's loss amplitude
-    (:func:`~railhunt.reproduction.hunting.ramp_at_definition`), it lies at or below it by at most 3 %
-    (issue 23: a ramp lags the loss, a slow passage).
+    following's speed; the ramp (0.05 m/s^2) when it lies at or below it by at most 3 % (issue 23: a ramp
+    lags the loss, a slow passage), both as it reads itself (half its settled amplitude, a threshold of
+    its own) and read at the definition's loss amplitude
+    (:func:`~railhunt.reproduction.hunting.ramp_at_definition`).
 
     Parameters
     ----------
@@ -100,6 +101,11 @@ def disagreements(results) -> list[str]:
                     f"{h.contact}: the stepped continuation lies {cont['difference']:+.3f} m/s from {v:.3f} m/s, "
                     f"beyond its resolution {resolution:.3f} m/s"
                 )
+        own = checks["ramp"]
+        if own is not None and not -3.0 <= own["percent"] <= 1e-6:
+            out.append(
+                f"{h.contact}: the ramp's own reading (half its settled amplitude) lies {own['percent']:+.2f} % from it"
+            )
         at = checks["ramp_at_definition"]
         if at is None:
             out.append(f"{h.contact}: the ramp's envelope does not fall below the definition's loss amplitude")
@@ -169,7 +175,8 @@ def hunting_sections(results) -> list[dict]:
     verdict = (
         "Where they disagree: " + "; ".join(odd) + "."
         if odd
-        else "Both cross-checks agree with the path following where it was computed."
+        else "Both cross-checks agree with the path following where it was computed (the continuation within its "
+        "resolution, both ramp readings at or below it by at most 3 %)."
     )
     intro = (
         "Computed here: coach17 (Table 1), Shen-Hedrick-Elkins creep, mu = 0.3, model creep coefficients "
