@@ -75,13 +75,16 @@ CONTINUATION = {
     },
     "S1002/60E1": {"vmin": 10.0, "vmax": 40.0, "step": 2.5, "refine": 4, "floor": 2e-4, "method": "ROS34PW2"},
 }
-#: Slow deceleration ramps (m/s, m/s^2) started on the hunting: ``settle`` s at the start speed after 6 mm
-#: of both wheelsets of the leading bogie, then the deceleration to below the path following's critical
-#: speed; the ramp's own speed is where the leading wheelset's amplitude falls below half its settled
-#: value, and :func:`ramp_at_definition` reads the same envelope at the definition's loss amplitude.
+#: Slow deceleration ramps (m/s, m/s^2) started on the hunting: at the start speed from 6 mm of both
+#: wheelsets of the leading bogie until the motion settles (``settle`` None: two 4 s windows within 0.5 %,
+#: at most 120 s; a fixed 5 s left the conical ramp at 4.5 mm, below its 8 mm cycle and below the fold's
+#: 7.05 mm, so the definition's reading found no crossing), then the deceleration to below the path
+#: following's critical speed; the ramp's own speed is where the leading wheelset's amplitude falls below
+#: half its settled value, and :func:`ramp_at_definition` reads the same envelope at the definition's loss
+#: amplitude.
 RAMPS = {
-    "conical": {"vstart": 25.0, "vend": 21.0, "rate": 0.05, "settle": 5.0},
-    "S1002/60E1": {"vstart": 29.5, "vend": 25.0, "rate": 0.05, "settle": 5.0},
+    "conical": {"vstart": 25.0, "vend": 21.0, "rate": 0.05, "settle": None},
+    "S1002/60E1": {"vstart": 29.5, "vend": 25.0, "rate": 0.05, "settle": None},
 }
 #: The initial displacement of the ramps (both wheelsets of the leading bogie), m.
 RAMP_DISTURBANCE = 0.006
