@@ -21,6 +21,7 @@ from railhunt.reproduction import bifurcation, hunting
 from railhunt.reproduction.hunting_tables import disagreements
 
 GUIDE = Path(__file__).resolve().parents[1] / "docs" / "guide" / "nonlinear.md"
+README = GUIDE.parents[2] / "README.md"
 #: The report's settings as imported (each parameter narrows them to its contact).
 DIAGRAMS, CONTACTS = dict(bifurcation.BIFURCATION), dict(hunting.CONTACTS)
 
@@ -78,7 +79,8 @@ def test_the_assessment_runs_at_factors_of_the_path_followings_speed(checked):
 
 @pytest.mark.long
 def test_the_guide_prints_the_reports_cross_checks(checked):
-    """The row of the guide's table of the report's cross-checks is this run's (3 decimals, 2 in %)."""
+    """The row of the guide's table of the report's cross-checks is this run's (3 decimals, 2 in %), and the
+    README quotes its differences."""
     h, checks = checked, checked.against_path()
     row = next(line for line in GUIDE.read_text(encoding="utf-8").splitlines() if line.startswith(f"| {h.contact} |"))
     cells = [c.strip() for c in row.strip("|").split("|")]
@@ -94,4 +96,7 @@ def test_the_guide_prints_the_reports_cross_checks(checked):
         [f"{h.ramp.nonlinear_critical_speed:.3f}", pct(checks["ramp"])],
         [f"{checks['ramp_at_definition']['speed']:.3f}", pct(checks["ramp_at_definition"])],
     ]
-    assert numbers == expected, row
+    assert numbers == expected, (row, expected)
+    readme = README.read_text(encoding="utf-8")  # the README quotes the differences
+    for c in (checks["continuation"], checks["ramp"], checks["ramp_at_definition"]):
+        assert f"{abs(c['percent']):.2f} %" in readme
