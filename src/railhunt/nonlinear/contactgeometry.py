@@ -86,6 +86,11 @@ class Geometry:
             slices = (("columns", slice(0, 4)), ("extra", slice(4, 4 + ne)), ("creep", slice(4 + ne, nr)),
                       ("all", slice(0, nr)))  # fmt: skip
             object.__setattr__(self, "_split", (4, 4 + ne))
+            # the kernel's block (:meth:`wheels`): each wheel's rows with the left wheel's again after the right
+            # one's, so that a quantity's own (rows 0, 1) and other wheel's (rows 1, 2) are contiguous slices
+            order = [0, 1, 0, 2, 3, 2] + ([4, 5, 4, 6, 6] if ne else []) + list(range(4 + ne, nr))
+            coef = np.concatenate([coef, coef[:, order, :]], axis=1)
+            slices += (("wheels", slice(nr, nr + len(order))),)
             for name, sl in slices:
                 c = np.ascontiguousarray(coef[:, sl, :])  # (4, k, m)
                 k = c.shape[1]
@@ -209,6 +214,37 @@ class Geometry:
         g = self._interpolate("all", np.asarray(u, dtype=float))
         i, j = self._split
         return g[:i], (g[i:j] if self.extra is not None else None), (g[j:] if self.creep is not None else None)
+
+    def wheels(self, u):
+        """The kernel's contact-point quantities at u, each wheel's rows with the left wheel's again last.
+
+        Parameters
+        ----------
+        u : numpy.ndarray
+            Relative lateral displacement per wheelset, m.
+
+        Returns
+        -------
+        wheel : numpy.ndarray
+            ``(6, *u.shape)``: r_left, r_right, r_left (m), delta_left, delta_right, delta_left (rad).
+        extras : numpy.ndarray or None
+            ``(5, *u.shape)``: e_left, e_right, e_left (m) and d roll / du twice (rad/m), or None
+            (as :meth:`extras`).
+        creeps : numpy.ndarray or None
+            As :meth:`creeps`.
+        """
+        if self.columns is None:
+            out = np.empty((6,) + u.shape)
+            gu = self.gamma * u
+            np.add(self.r0, gu, out=out[0])
+            np.subtract(self.r0, gu, out=out[1])
+            np.arctan(self.angle_slope * u, out=out[3])
+            np.negative(out[3], out=out[4])
+            out[2], out[5] = out[0], out[3]
+            return out, None, None
+        g = self._interpolate("wheels", u)
+        j = 6 if self.extra is None else 11
+        return g[:6], (g[6:11] if self.extra is not None else None), (g[j:] if self.creep is not None else None)
 
     def evaluate(self, u):
         """``(self(u), self.extras(u))`` in one gather of the interpolant's coefficients.

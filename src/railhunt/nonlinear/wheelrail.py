@@ -58,6 +58,7 @@ __all__ = [
 ]
 
 FLANGE_MODES = ("geometry", "spring", "off")
+_LEFT_AGAIN = np.array([0, 1, 0])  # the wheels left, right, left
 
 
 def wheelset_list(model, wheelsets=None) -> list[dict]:
@@ -184,16 +185,22 @@ class WheelRail:
             raise RailhuntError("WheelRail needs the generated formulation (a model module with wheelrail_forces)")
         if int(self.normal_iterations) < 1:
             raise RailhuntError(f"normal_iterations must be at least 1, got {self.normal_iterations!r}")
-        object.__setattr__(self, "_Q2", np.ascontiguousarray(np.broadcast_to(self.Q, (2, np.size(self.iy)))))
-        object.__setattr__(self, "_inv_r0", 1.0 / np.asarray(self.r0, dtype=float))
-        object.__setattr__(self, "_xidx", np.concatenate([self.iy, self.ipsi, self.n + self.iy, self.n + self.ipsi]))
-        object.__setattr__(self, "_side", {d: np.array([1.0, -1.0]).reshape((2,) + (1,) * d) for d in range(4)})
+        nw = np.size(self.iy)
+        object.__setattr__(self, "_nw", nw)
+        # the wheelsets' y, psi, y', psi' once per wheel (2 rows), and their inputs: (quantity, wheel, wheelset)
+        idx = np.concatenate([self.iy, self.ipsi, self.n + self.iy, self.n + self.ipsi])
+        object.__setattr__(self, "_xidx", np.tile(idx.reshape(4, 1, nw), (1, 2, 1)).reshape(-1))
+        object.__setattr__(self, "_qidx", np.tile(np.stack([self.iy, self.ipsi])[:, None], (1, 2, 1)).reshape(-1))
+        object.__setattr__(self, "_eidx", np.tile(np.asarray(self.ieta), 2))
         object.__setattr__(self, "_spin", bool(np.any(np.asarray(self.yaw_spin) != 0)))
         object.__setattr__(self, "_kpsi", bool(np.any(np.asarray(self.yaw_stiffness) != 0)))
         law_coefficients = dict(self.coefficients)
         if "f33" in law_coefficients and not np.any(law_coefficients["f33"]):
             del law_coefficients["f33"]  # the laws skip a spin stiffness of 0.0
         object.__setattr__(self, "_law_coefficients", law_coefficients)
+        object.__setattr__(self, "_law", LAWS[self.law])
+        object.__setattr__(self, "_options", {**self.law_options, "mu": self.mu})
+        object.__setattr__(self, "_constants_by_shape", {})
         self._setup_coefficients()
 
     def _setup_coefficients(self):
@@ -202,65 +209,110 @@ class WheelRail:
         object.__setattr__(self, "_vary", False)
         if not vary:
             return
-        zero = np.zeros(np.size(self.iy))
-        N0 = self._kernel(zero, zero, zero, zero, None, 1.0)[5]  # (2, nw): the normal forces at rest, centred
+        N0 = self._kernel(np.zeros((4, 2, self._nw)), None, 1.0)[5]  # (2, nw): the normal forces at rest, centred
         point = point_coefficients(self.coefficient_mode, self.geometry, self.coefficients, N0)
         object.__setattr__(self, "_point", point)
         object.__setattr__(self, "_vary", True)
 
-    def _evaluate(self, q, qd, eta, v):
-        y, psi = q[..., self.iy], q[..., self.ipsi]
-        yd, psid = qd[..., self.iy], qd[..., self.ipsi]
-        return self._kernel(y, psi, yd, psid, eta[..., self.ieta], v)
+    def _constants(self, shape):
+        """The kernel's constant arrays at the shape (2, ..., n_wheelset) of its operands, built once per shape.
 
-    def _kernel(self, y, psi, yd, psid, eta_w, v):
-        """The hot path: arrays of shape (2, ..., n_wheelset), row 0 the left wheel, row 1 the right."""
+        NumPy's operations on these small arrays cost mostly their call, and more when an operand broadcasts or is a
+        Python scalar: every constant is given at the operands' own shape.
+        """
+        const = self._constants_by_shape.get(shape)
+        if const is not None:
+            return const
+
+        def full(a):
+            return np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), shape))
+
+        side = np.array([1.0, -1.0]).reshape((2,) + (1,) * (len(shape) - 1))
+        const = {
+            "side": full(side),
+            "side3": np.concatenate([full(side), full(side)[:1]]),
+            "Q": full(self.Q),
+            "r0": full(self.r0),
+            "spin": full(self.yaw_spin if self._spin else 0.0),
+            "e": full(self.e),
+            "zero": full(0.0),
+            "coefficients": {k: full(c) for k, c in self._law_coefficients.items()},
+        }
+        if int(np.prod(shape)) <= 4096:  # the integrator's and the linearisation's shapes (not a long trajectory's)
+            self._constants_by_shape[shape] = const
+        return const
+
+    def _gather(self, x, idx, k):
+        """``x[..., idx]`` as (k, 2, ..., n_wheelset): each wheelset's quantities once per wheel."""
+        w = x[..., idx]
+        if w.ndim == 1:
+            return w.reshape(k, 2, self._nw)
+        lead = w.ndim - 1
+        w = w.reshape(w.shape[:-1] + (k, 2, self._nw))
+        return np.ascontiguousarray(w.transpose((lead, lead + 1, *range(lead), lead + 2)))
+
+    def _evaluate(self, q, qd, eta, v):
+        q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+        w = np.concatenate([self._gather(q, self._qidx, 2), self._gather(qd, self._qidx, 2)])
+        return self._kernel(w, self._gather(np.asarray(eta, dtype=float), self._eidx, 1)[0], v)
+
+    def _kernel(self, w, eta_w, v):
+        """The hot path: ``w`` (4, 2, ..., n_wheelset) the wheelsets' y, psi, y', psi' once per wheel (row 0 the left
+        wheel, row 1 the right), ``eta_w`` (2, ..., n_wheelset) their inputs or None."""
         if not isinstance(v, float):
             v = np.asarray(v, dtype=float)
             if v.ndim:
                 v = v[..., None]
         creepages, normal_force, contact_forces = self.formulation
-        u = y if eta_w is None else y - eta_w
-        g, extra, kc = self.geometry.point(u)  # r_L, r_R, delta_L, delta_R; e_L, e_R, d roll / du; creep rows
-        r, d = g[:2], g[2:]
-        c, sn = np.cos(d), np.sin(d)
-        side = self._side[u.ndim]
+        y, psi, yd, psid = w
+        if eta_w is None:
+            u2 = y
+        else:  # inputs that broadcast against a batch of states (one track for every row)
+            u2 = y - (
+                eta_w if eta_w.ndim == y.ndim else eta_w.reshape((2,) + (1,) * (y.ndim - eta_w.ndim) + eta_w.shape[1:])
+            )
+        u = u2[0]
+        k = self._constants(u2.shape)
+        # r_L, r_R, r_L; delta_L, delta_R, delta_L; e_L, e_R, e_L, d roll / du twice; creep rows: the own wheel's
+        # quantities rows 0-1, the other wheel's rows 1-2 (contiguous slices, no copies)
+        g, extra, kc = self.geometry.wheels(u)
+        d3 = g[3:]
+        c3, s3 = np.cos(d3), np.sin(d3)
+        r, c, sn = g[:2], c3[:2], s3[:2]
         if extra is None:
-            e_c, e_o, roll_rate = self.e, self.e, 0.0
+            e_c = e_o = k["e"]
+            roll_rate = k["zero"]
         else:
-            e_c, roll_rate = extra[:2], extra[2] * yd
-            e_o = e_c[::-1].copy()
-        # the other wheel's quantities, contiguous (a reversed view would slow every operation on it)
-        r_o, c_o, sn_o = r[::-1].copy(), c[::-1].copy(), sn[::-1].copy()
-        Q = self._Q2 if u.ndim == 1 else self.Q
-        spin = self.yaw_spin if self._spin else 0.0
-        xi_x, xi_y, phi = creepages(side, v, yd, psi, psid, roll_rate, r, c, sn, e_c, self.r0, spin)
-        opts = self.law_options
+            e_c, e_o, roll_rate = extra[:2], extra[1:3], extra[3:] * yd
+        Q = k["Q"]
+        xi_x, xi_y, phi = creepages(k["side"], v, yd, psi, psid, roll_rate, r, c, sn, e_c, k["r0"], k["spin"])
+        opts = self._options
         if self.law == "polach" and opts.get("friction_ratio", 1.0) != 1.0:
             opts = {**opts, "speed": float(np.mean(v))}
-        law = LAWS[self.law]
+        law = self._law
         N = Q / c  # the first guess: the static load along each normal
         vary = self._vary
         if vary:
             sk = self._point.rows(kc, u.ndim)
             coefficients = self._point.at(sk, N)
         else:
-            coefficients = self._law_coefficients
+            coefficients = k["coefficients"]
         again = vary or self.law != "linear"  # the law depends on N: through the coefficients or the saturation
         if self.law == "polach":  # its N-independent part once; the balance needs only F_y
             opts = {**opts, "creepage": polach_creepage(xi_x, xi_y, phi, opts.get("semi_axes"))}
             first = {**opts, "lateral_only": True}
         else:
             first = opts
-        Fx, Fy, Mz = law(xi_x, xi_y, phi, N, mu=self.mu, **coefficients, **(first if again else opts))
+        Fx, Fy, Mz = law(xi_x, xi_y, phi, N, **coefficients, **(first if again else opts))
+        side3 = k["side3"]
         for _ in range(int(self.normal_iterations) if again else 1):
-            sF = side * Fy  # the wheels stacked: the other wheel's quantities are the same arrays reversed
-            N = normal_force(Q, sF, sF[::-1].copy(), r, r_o, c, sn, c_o, sn_o, e_c, e_o)
+            sF = side3 * Fy.take(_LEFT_AGAIN, axis=0)  # side times F_y of the left, right, left wheel
+            N = normal_force(Q, sF[:2], sF[1:], r, g[1:3], c, sn, c3[1:], s3[1:], e_c, e_o)
             if again:  # the law sees the normal forces it is combined with: |F| <= mu N holds
                 if vary:
                     coefficients = self._point.at(sk, N)
-                Fx, Fy, Mz = law(xi_x, xi_y, phi, N, mu=self.mu, **coefficients, **opts)
-        side_force, yaw_moment = contact_forces(side, N, Fx, Fy, Mz, c, sn, e_c)
+                Fx, Fy, Mz = law(xi_x, xi_y, phi, N, **coefficients, **opts)
+        side_force, yaw_moment = contact_forces(k["side"], N, Fx, Fy, Mz, c, sn, e_c)
         if self.flange == "spring":
             over = np.abs(u) - self.flange_clearance
             flange = -np.sign(u) * self.flange_stiffness * np.maximum(over, 0.0)
@@ -269,18 +321,16 @@ class WheelRail:
             side_force[1] += np.where(u < 0, flange, 0.0)
         yaw = yaw_moment[0] + yaw_moment[1]
         if self._kpsi:
-            yaw = yaw - self.yaw_stiffness * psi
-        return u, side_force, yaw, Fx, Fy, N, d
+            yaw = yaw - self.yaw_stiffness * psi[0]
+        return u, side_force, yaw, Fx, Fy, N, g[3:5]
 
     def state_forces(self, x, eta, v):
         """:meth:`forces` at states x = [q, q'] (..., 2n), with one gather of the wheelsets' coordinates.
 
         ``eta`` None stands for a perfect track (all inputs zero).
         """
-        w = x[..., self._xidx]
-        w = w.reshape(w.shape[:-1] + (4, self.iy.size))
-        eta_w = None if eta is None else eta[..., self.ieta]
-        _, side, yaw, *_ = self._kernel(w[..., 0, :], w[..., 1, :], w[..., 2, :], w[..., 3, :], eta_w, v)
+        eta_w = None if eta is None else self._gather(eta, self._eidx, 1)[0]
+        _, side, yaw, *_ = self._kernel(self._gather(x, self._xidx, 4), eta_w, v)
         return side[0] + side[1], yaw
 
     def forces(self, q, qd, eta, v):
