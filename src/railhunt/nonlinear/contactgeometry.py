@@ -80,7 +80,7 @@ class Geometry:
             pp = PchipInterpolator(self.y, rows, axis=1, extrapolate=False)
             # pp.c: (4 powers, intervals, rows), highest power first, in s = u - y_k
             coef = np.transpose(pp.c, (0, 2, 1))  # (4, rows, m)
-            nr, m = rows.shape[0], coef.shape[2]
+            nr = rows.shape[0]
             ne = 0 if self.extra is None else 3
             object.__setattr__(self, "_coef", {})
             slices = (("columns", slice(0, 4)), ("extra", slice(4, 4 + ne)), ("creep", slice(4 + ne, nr)),
@@ -91,12 +91,8 @@ class Geometry:
             order = [0, 1, 0, 2, 3, 2] + ([4, 5, 4, 6, 6] if ne else []) + list(range(4 + ne, nr))
             coef = np.concatenate([coef, coef[:, order, :]], axis=1)
             slices += (("wheels", slice(nr, nr + len(order))),)
-            for name, sl in slices:
-                c = np.ascontiguousarray(coef[:, sl, :])  # (4, k, m)
-                k = c.shape[1]
-                offsets = np.arange(4 * k) * m
-                flat = c.reshape(-1)
-                self._coef[name] = (flat, {dd: offsets.reshape((4, k) + (1,) * dd) for dd in range(4)}, k)
+            for name, sl in slices:  # the cubic's coefficients of every row on every interval: (4 powers, rows, m)
+                self._coef[name] = np.ascontiguousarray(coef[:, sl, :])
             object.__setattr__(self, "_inv_h", (self.y.size - 1) / (self.y[-1] - self.y[0]))
             object.__setattr__(self, "_h", (self.y[-1] - self.y[0]) / (self.y.size - 1))
         object.__setattr__(self, "uniform", uniform)
@@ -119,9 +115,9 @@ class Geometry:
         return k, s
 
     def _interpolate(self, which, u, derivative=False):
-        flat, offsets, _ = self._coef[which]
+        """The rows of block ``which`` at u, (rows, *u.shape): one gather of the cubic's coefficients, Horner's rule."""
         k, s = self._locate(u)
-        c = flat[k + offsets[k.ndim]]  # (4, rows, *u.shape)
+        c = self._coef[which].take(k, axis=2)  # (4, rows, *u.shape)
         if derivative:
             d = (3.0 * c[0] * s + 2.0 * c[1]) * s + c[2]
             inside = (u >= self.y[0]) & (u <= self.y[-1])
