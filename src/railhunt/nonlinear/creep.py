@@ -202,9 +202,12 @@ def polach(
     >>> round(float(-Fx / (1e7 * 1e-6)), 6)
     1.0
     """
-    xi_x, xi_y, phi, N = (np.asarray(xi_x, float), np.asarray(xi_y, float), np.asarray(phi, float),
-                          np.asarray(N, float))  # fmt: skip
-    f11, f22, f23 = np.asarray(f11, dtype=float), np.asarray(f22, dtype=float), np.asarray(f23, dtype=float)
+    if not (type(xi_x) is type(xi_y) is type(phi) is type(N) is np.ndarray):  # (the kernel's are: no conversion)
+        xi_x, xi_y, phi, N = (np.asarray(a, dtype=float) for a in (xi_x, xi_y, phi, N))
+    if not (type(f11) is type(f22) is np.ndarray):
+        f11, f22 = np.asarray(f11, dtype=float), np.asarray(f22, dtype=float)
+    if type(f23) is not np.ndarray:
+        f23 = np.asarray(f23, dtype=float)
     falling = friction_ratio != 1.0 and friction_decay != 0.0
     if falling and speed is None:
         raise RailhuntError("polach: falling friction needs the running speed (speed=...)")
@@ -229,14 +232,14 @@ def polach(
     # (its limit (k_a + k_s) / 2) at zero creepage, so no case distinction is needed
     eps = np.maximum(linear * (0.25 * np.pi) / limit, 1e-300)
     ke = eps if k_a == 1.0 else k_a * eps
-    scale = (ke / (1.0 + ke * ke) + np.arctan(eps if k_s == 1.0 else k_s * eps)) / (2.0 * eps)
-    neg = -scale
-    Fy = neg * gy
+    scale = (ke / (1.0 + ke * ke) + np.arctan(eps if k_s == 1.0 else k_s * eps)) / (eps + eps)
+    Fy = scale * gy
     if spin_formula:
-        Fy = Fy - _polach_spin(spin_scale, phi, limit, f23)
+        Fy = Fy + _polach_spin(spin_scale, phi, limit, f23)
+    Fy = -Fy  # -(scale gy + F_spin): the force opposes the creepage
     if lateral_only:
         return None, Fy, None
-    Fx = neg * gx
+    Fx = -(scale * gx)
     Mz = f23 * xi_y
     if not (isinstance(f33, float) and f33 == 0.0):
         Mz = Mz - np.asarray(f33) * phi

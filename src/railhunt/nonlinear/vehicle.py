@@ -330,6 +330,7 @@ class Vehicle:
         object.__setattr__(self, "_P_y", np.ascontiguousarray(P[:, wr.iy]))
         object.__setattr__(self, "_P_psi", np.ascontiguousarray(P[:, wr.ipsi]))
         object.__setattr__(self, "_A_v", [None, None])  # the last speed and its A(v): summed once per speed
+        object.__setattr__(self, "_AP_v", [None, None])  # the last speed and its augmented A(v) (_augmented)
         object.__setattr__(self, "_steps", [None, None])  # the last (v, h) and the linearisation's steps there
         # the columns of x the wheel-rail forces depend on: wheelset k's y, psi, y', psi'
         # (variable j of wheelset k at j * n_wheelset + k)
@@ -356,6 +357,17 @@ class Vehicle:
         v = float(v)
         if cache[0] != v:
             cache[1] = sum_of_terms(terms, v)
+            cache[0] = v
+        return cache[1]
+
+    def _augmented(self, v) -> np.ndarray:
+        """[A(v) below the identity block, P_y, P_psi] (n + n_z, n_states + 2 n_wheelset), built once per speed:
+        x' below the identity block is this times [x, lateral forces, yaw moments] (one product)."""
+        cache = self._AP_v
+        v = float(v)
+        if cache[0] != v:
+            n = self._n
+            cache[1] = np.ascontiguousarray(np.hstack([self.state_matrix(v)[n:], self._P_y, self._P_psi]))
             cache[0] = v
         return cache[1]
 
@@ -405,7 +417,7 @@ class Vehicle:
         lat, yaw = self.wheelrail.state_forces(x, eta, v)
         out = np.empty(self._S)
         out[:n] = x[n : 2 * n]
-        out[n:] = self.state_matrix(v)[n:] @ x + self._P_y @ lat + self._P_psi @ yaw
+        out[n:] = self._augmented(v) @ np.concatenate((x, lat, yaw))
         if self.suspension is not None:  # the nonlinear suspension laws (derivation/suspension.py)
             out[n:] += self._P @ self.suspension(x[:n], x[n : 2 * n])
         return out
@@ -470,7 +482,7 @@ class Vehicle:
         J.reshape(-1)[self._jac_flat] += (self._P_y4 * dlat + self._P_psi4 * dyaw).reshape(-1)
         f0 = np.empty(S)
         f0[:n] = x[n : 2 * n]
-        f0[n:] = A[n:] @ x + self._P_y @ lat[0] + self._P_psi @ yaw[0]
+        f0[n:] = self._augmented(v) @ np.concatenate((x, lat[0], yaw[0]))
         if self.suspension is not None:  # the nonlinear suspension laws, their Jacobian by forward differences
             Xs = x + np.vstack([np.zeros(S), h * np.eye(S)])
             Fs = self.suspension(Xs[:, :n], Xs[:, n : 2 * n])
