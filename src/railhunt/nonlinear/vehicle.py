@@ -331,6 +331,7 @@ class Vehicle:
         object.__setattr__(self, "_P_psi", np.ascontiguousarray(P[:, wr.ipsi]))
         object.__setattr__(self, "_A_v", [None, None])  # the last speed and its A(v): summed once per speed
         object.__setattr__(self, "_AP_v", [None, None])  # the last speed and its augmented A(v) (_augmented)
+        object.__setattr__(self, "_Acols_v", [None, None])  # the last speed and A(v) in the wheel-rail columns
         object.__setattr__(self, "_steps", [None, None])  # the last (v, h) and the linearisation's steps there
         # the columns of x the wheel-rail forces depend on: wheelset k's y, psi, y', psi'
         # (variable j of wheelset k at j * n_wheelset + k)
@@ -368,6 +369,14 @@ class Vehicle:
         if cache[0] != v:
             n = self._n
             cache[1] = np.ascontiguousarray(np.hstack([self.state_matrix(v)[n:], self._P_y, self._P_psi]))
+            cache[0] = v
+        return cache[1]
+
+    def _A_cols(self, v: float, A: np.ndarray) -> np.ndarray:
+        """A(v)'s entries in the Jacobian's wheel-rail columns (flattened as ``_jac_flat``), once per speed."""
+        cache = self._Acols_v
+        if cache[0] != v:
+            cache[1] = A.reshape(-1)[self._jac_flat]
             cache[0] = v
         return cache[1]
 
@@ -414,10 +423,10 @@ class Vehicle:
     def rhs(self, x, eta, v) -> np.ndarray:
         """x' for one state x = [q, q', z] (fast path of the integrator); ``eta`` None is a perfect track."""
         n = self._n
-        lat, yaw = self.wheelrail.state_forces(x, eta, v)
+        F = self.wheelrail.state_forces(x, eta, v)  # (2, nw): lateral forces, yaw moments
         out = np.empty(self._S)
         out[:n] = x[n : 2 * n]
-        out[n:] = self._augmented(v) @ np.concatenate((x, lat, yaw))
+        out[n:] = self._augmented(v) @ np.concatenate((x, F.reshape(-1)))
         if self.suspension is not None:  # the nonlinear suspension laws (derivation/suspension.py)
             out[n:] += self._P @ self.suspension(x[:n], x[n : 2 * n])
         return out
@@ -473,16 +482,18 @@ class Vehicle:
                 E[5] = later[1]
             V = np.full(6, float(v))
             V[5] = later[2]
-        lat, yaw = wr.state_forces(X, E, V)  # (rows, nw)
+        F = wr.state_forces(X, E, V)  # (2, rows, nw): lateral forces, yaw moments
+        lat, yaw = F
         # d x'/d (variable j of wheelset k) = P [e_y(k) d lat_k + e_psi(k) d yaw_k], j * nw + k as in _jac_cols
-        dlat = ((lat[1:5] - lat[0]) / steps).reshape(-1)
-        dyaw = ((yaw[1:5] - yaw[0]) / steps).reshape(-1)
+        dF = (F[:, 1:5] - F[:, :1]) / steps
         A = self.state_matrix(v)
         J = A.copy()
-        J.reshape(-1)[self._jac_flat] += (self._P_y4 * dlat + self._P_psi4 * dyaw).reshape(-1)
+        J.reshape(-1)[self._jac_flat] = self._A_cols(v, A) + (
+            self._P_y4 * dF[0].reshape(-1) + self._P_psi4 * dF[1].reshape(-1)
+        ).reshape(-1)
         f0 = np.empty(S)
         f0[:n] = x[n : 2 * n]
-        f0[n:] = self._augmented(v) @ np.concatenate((x, lat[0], yaw[0]))
+        f0[n:] = self._augmented(v) @ np.concatenate((x, F[:, 0].reshape(-1)))
         if self.suspension is not None:  # the nonlinear suspension laws, their Jacobian by forward differences
             Xs = x + np.vstack([np.zeros(S), h * np.eye(S)])
             Fs = self.suspension(Xs[:, :n], Xs[:, n : 2 * n])

@@ -319,19 +319,22 @@ class WheelRail:
             side_force = side_force.copy()
             side_force[0] += np.where(u > 0, flange, 0.0)
             side_force[1] += np.where(u < 0, flange, 0.0)
-        yaw = yaw_moment[0] + yaw_moment[1]
+        # the generalized forces stacked, (2, ..., n_wheelset): lateral force and yaw moment on each wheelset
+        F = np.empty(side_force.shape)
+        np.add(side_force[0], side_force[1], out=F[0])
+        np.add(yaw_moment[0], yaw_moment[1], out=F[1])
         if self._kpsi:
-            yaw = yaw - self.yaw_stiffness * psi[0]
-        return u, side_force, yaw, Fx, Fy, N, g[3:5]
+            F[1] -= self.yaw_stiffness * psi[0]
+        return u, side_force, F, Fx, Fy, N, g[3:5]
 
     def state_forces(self, x, eta, v):
-        """:meth:`forces` at states x = [q, q'] (..., 2n), with one gather of the wheelsets' coordinates.
+        """:meth:`forces` at states x = [q, q'] (..., 2n), with one gather of the wheelsets' coordinates, stacked.
 
-        ``eta`` None stands for a perfect track (all inputs zero).
+        ``eta`` None stands for a perfect track (all inputs zero). Returns one array (2, ..., n_wheelset): the
+        lateral forces (N) and the yaw moments (N m) on the wheelsets (``lateral, yaw = wr.state_forces(...)``).
         """
         eta_w = None if eta is None else self._gather(eta, self._eidx, 1)[0]
-        _, side, yaw, *_ = self._kernel(self._gather(x, self._xidx, 4), eta_w, v)
-        return side[0] + side[1], yaw
+        return self._kernel(self._gather(x, self._xidx, 4), eta_w, v)[2]
 
     def forces(self, q, qd, eta, v):
         """The generalized forces on the wheelsets' lateral and yaw coordinates, each of shape (..., n_wheelset).
@@ -350,15 +353,15 @@ class WheelRail:
         lateral, yaw : numpy.ndarray
             Lateral force (N) and yaw moment (N m) of the rails on each wheelset.
         """
-        _, side, yaw, *_ = self._evaluate(q, qd, eta, v)
-        return side[0] + side[1], yaw
+        lateral, yaw = self._evaluate(q, qd, eta, v)[2]
+        return lateral, yaw
 
     def contact(self, q, qd, eta, v):
         """Every contact quantity at states ``q``, ``qd`` (..., n) and inputs ``eta`` (..., n_inputs)."""
-        u, side, yaw, Fx, Fy, N, d = self._evaluate(q, qd, eta, v)
+        u, side, (lateral, yaw), Fx, Fy, N, d = self._evaluate(q, qd, eta, v)
         return {
             "u": u,
-            "lateral": side[0] + side[1],
+            "lateral": lateral,
             "yaw": yaw,
             "Y_left": -side[0],
             "Y_right": -side[1],
