@@ -10,7 +10,7 @@ from derivation import curving, suspension, wheelrail
 from derivation.errors import ModelError
 from derivation.lagrange import EquationsOfMotion
 from derivation.latex import equation_lines, latex_names
-from derivation.numpyprint import MappingPrinter, RhsPrinter, common_subexpressions
+from derivation.numpyprint import MappingPrinter, RhsPrinter, SubtractingPrinter, common_subexpressions
 from derivation.printing import (
     equation_form,
     equations_text,
@@ -199,7 +199,7 @@ def _parameter_rows(model: Model, printer=None) -> list[dict]:
 def _printed(exprs: list[sp.Expr]) -> tuple[list[tuple[str, str]], list[str]]:
     """Common subexpressions and the printed expressions, for the formulation's functions."""
     replacements, reduced = common_subexpressions(exprs, "w_t")
-    printer = RhsPrinter()
+    printer = SubtractingPrinter()  # bit for bit RhsPrinter's values, fewer negations
     return [(str(a), printer.doprint(b)) for a, b in replacements], [printer.doprint(r) for r in reduced]
 
 

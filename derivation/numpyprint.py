@@ -11,8 +11,9 @@ from collections import Counter
 
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
+from sympy.printing.precedence import precedence
 
-__all__ = ["RhsPrinter", "MappingPrinter", "common_subexpressions"]
+__all__ = ["RhsPrinter", "SubtractingPrinter", "MappingPrinter", "common_subexpressions"]
 
 
 class RhsPrinter(NumPyPrinter):
@@ -24,6 +25,31 @@ class RhsPrinter(NumPyPrinter):
     def _module_format(self, fqn, register=True):  # the generated module imports numpy as np
         name = super()._module_format(fqn, register)
         return "np" + name[len("numpy") :] if name == "numpy" or name.startswith("numpy.") else name
+
+
+class SubtractingPrinter(RhsPrinter):
+    """:class:`RhsPrinter` that prints ``-a + b + ...`` as ``b - a + ...``: one NumPy negation fewer, the same value.
+
+    ``b - a`` and ``-a + b`` are the same floating-point number (negation is exact and the rounding of a sum is
+    symmetric), and the two leading terms are exchanged only, so the order of every later addition is kept: the
+    printed function computes bit for bit what :class:`RhsPrinter`'s does (the wheel-rail kernel's functions,
+    evaluated on tiny arrays, where every operation costs its call).
+    """
+
+    def _print_Add(self, expr, order=None):
+        terms = self._as_ordered_terms(expr, order=order)
+        prec = precedence(expr)
+        parts = []
+        for term in terms:
+            t = self._print(term)
+            sign = "+"
+            if t.startswith("-") and not term.is_Add:
+                sign, t = "-", t[1:]
+            parts.append((sign, f"({t})" if precedence(term) < prec or term.is_Add else t))
+        if len(parts) > 1 and parts[0][0] == "-" and parts[1][0] == "+":
+            parts[0], parts[1] = parts[1], parts[0]
+        text = " ".join(f"{sign} {t}" for sign, t in parts)[2:]
+        return ("-" + text) if parts[0][0] == "-" else text
 
 
 class MappingPrinter(RhsPrinter):
