@@ -91,6 +91,20 @@ class Geometry:
             order = [0, 1, 0, 2, 3, 2] + ([4, 5, 4, 6, 6] if ne else []) + list(range(4 + ne, nr))
             coef = np.concatenate([coef, coef[:, order, :]], axis=1)
             slices += (("wheels", slice(nr, nr + len(order))),)
+            # one interval more, at the table's end: the end value and slope (a uniform table's _locate clamps there),
+            # each as the last interval's cubic gives it at s = h (the same operations, so the same numbers)
+            h = self.y[-1] - self.y[-2] if not uniform else (self.y[-1] - self.y[0]) / (self.y.size - 1)
+            last = coef[:, :, -1]
+            end = last[0] * h
+            end += last[1]
+            end *= h
+            end += last[2]
+            end *= h
+            end += last[3]
+            pad = np.zeros(coef.shape[:2] + (1,))
+            pad[2, :, 0] = (3.0 * last[0] * h + 2.0 * last[1]) * h + last[2]
+            pad[3, :, 0] = end
+            coef = np.concatenate([coef, pad], axis=2)
             for name, sl in slices:  # the cubic's coefficients of every row on every interval: (4 powers, rows, m)
                 self._coef[name] = np.ascontiguousarray(coef[:, sl, :])
             object.__setattr__(self, "_inv_h", (self.y.size - 1) / (self.y[-1] - self.y[0]))
@@ -101,15 +115,13 @@ class Geometry:
         """Interval index k and the offset s = u - y_k, clamped to the table (end values beyond it)."""
         y = self.y
         m = y.size - 1
-        if self.uniform:  # x = (u - y_0) / h clamped to [0, m]; k its integer part (at most m - 1), s = (x - k) h
+        if self.uniform:  # x = (u - y_0) / h clamped to [0, m]; k its integer part, s = (x - k) h (k = m: the end)
             x = (u - y[0]) * self._inv_h
             np.maximum(x, 0.0, out=x)
             np.minimum(x, float(m), out=x)
-            k = x.astype(np.intp)
-            np.minimum(k, m - 1, out=k)
-            x -= k
-            x *= self._h
-            return k, x
+            s, k = np.modf(x)  # (x - k is exact)
+            s *= self._h
+            return k.astype(np.intp), s
         k = np.clip(np.searchsorted(y, u) - 1, 0, m - 1)
         s = np.minimum(np.maximum(u, y[0]), y[-1]) - y[k]
         return k, s
