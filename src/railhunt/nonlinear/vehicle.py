@@ -381,7 +381,8 @@ class Vehicle:
         return cache[1]
 
     def _perturbations(self, v: float, h: float):
-        """The linearisation's perturbations of x (5, n_states) and its steps per column, cached per (v, h).
+        """The linearisation's perturbations of x (5, n_states), the same with a row of zeros (6, n_states) and its
+        steps per column, cached per (v, h).
 
         The steps: h in the lateral displacements, 0.1 h in the yaws, h v and 0.1 h v in their rates.
         """
@@ -391,7 +392,7 @@ class Vehicle:
             steps = np.array([h, 0.1 * h, h * v, 0.1 * h * v])
             D = np.zeros((5, self._S))
             D[1, wr.iy], D[2, wr.ipsi], D[3, n + wr.iy], D[4, n + wr.ipsi] = steps
-            cache[1] = (D, steps[:, None])
+            cache[1] = (D, np.vstack([D, np.zeros(self._S)]), steps[:, None])
             cache[0] = (v, h)
         return cache[1]
 
@@ -470,19 +471,19 @@ class Vehicle:
         n, S = self._n, self._S
         wr = self.wheelrail
         v = float(v)
-        D, steps = self._perturbations(v, float(h))
-        X = x + D  # rows: x, y + h, psi + 0.1 h, y' + h v, psi' + 0.1 h v
+        D, D6, steps = self._perturbations(v, float(h))
+        # the states x + D: x, y + h, psi + 0.1 h, y' + h v, psi' + 0.1 h v (and x again at t + dt, with later)
         if later is None:
             E, V = eta, v
         else:
-            X = np.vstack([X, x])
+            D = D6
             E = None  # a perfect track
             if eta is not None:
                 E = np.repeat(np.asarray(eta, dtype=float)[None, :], 6, axis=0)
                 E[5] = later[1]
             V = np.full(6, float(v))
             V[5] = later[2]
-        F = wr.state_forces(X, E, V)  # (2, rows, nw): lateral forces, yaw moments
+        F = wr.state_forces(x, E, V, perturbations=D)  # (2, rows, nw): lateral forces, yaw moments
         lat, yaw = F
         # d x'/d (variable j of wheelset k) = P [e_y(k) d lat_k + e_psi(k) d yaw_k], j * nw + k as in _jac_cols
         dF = (F[:, 1:5] - F[:, :1]) / steps

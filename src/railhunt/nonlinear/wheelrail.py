@@ -201,6 +201,7 @@ class WheelRail:
         object.__setattr__(self, "_law", LAWS[self.law])
         object.__setattr__(self, "_options", {**self.law_options, "mu": self.mu})
         object.__setattr__(self, "_constants_by_shape", {})
+        object.__setattr__(self, "_perturbed", [None, None])  # the last perturbations of state_forces, gathered
         self._setup_coefficients()
 
     def _setup_coefficients(self):
@@ -327,14 +328,23 @@ class WheelRail:
             F[1] -= self.yaw_stiffness * psi[0]
         return u, side_force, F, Fx, Fy, N, g[3:5]
 
-    def state_forces(self, x, eta, v):
+    def state_forces(self, x, eta, v, perturbations=None):
         """:meth:`forces` at states x = [q, q'] (..., 2n), with one gather of the wheelsets' coordinates, stacked.
 
-        ``eta`` None stands for a perfect track (all inputs zero). Returns one array (2, ..., n_wheelset): the
-        lateral forces (N) and the yaw moments (N m) on the wheelsets (``lateral, yaw = wr.state_forces(...)``).
+        ``eta`` None stands for a perfect track (all inputs zero). With ``perturbations`` D (rows, 2n) and one state
+        x, the forces at the states x + D[i] (as those states give them; the sums formed on the gathered entries
+        only). Returns one array (2, ..., n_wheelset): the lateral forces (N) and the yaw moments (N m) on the
+        wheelsets (``lateral, yaw = wr.state_forces(...)``).
         """
         eta_w = None if eta is None else self._gather(eta, self._eidx, 1)[0]
-        return self._kernel(self._gather(x, self._xidx, 4), eta_w, v)[2]
+        w = self._gather(x, self._xidx, 4)
+        if perturbations is not None:
+            cache = self._perturbed
+            if cache[0] is not perturbations:
+                cache[1] = self._gather(perturbations, self._xidx, 4)  # (4, 2, rows, n_wheelset)
+                cache[0] = perturbations
+            w = w[:, :, None, :] + cache[1]
+        return self._kernel(w, eta_w, v)[2]
 
     def forces(self, q, qd, eta, v):
         """The generalized forces on the wheelsets' lateral and yaw coordinates, each of shape (..., n_wheelset).
