@@ -330,8 +330,8 @@ class Vehicle:
         object.__setattr__(self, "_P_y", np.ascontiguousarray(P[:, wr.iy]))
         object.__setattr__(self, "_P_psi", np.ascontiguousarray(P[:, wr.ipsi]))
         object.__setattr__(self, "_A_v", [None, None])  # the last speed and its A(v): summed once per speed
-        object.__setattr__(self, "_AP_v", [None, None])  # the last speed and its augmented A(v) (_augmented)
-        object.__setattr__(self, "_Acols_v", [None, None])  # the last speed and A(v) in the wheel-rail columns
+        object.__setattr__(self, "_AP_v", [None])  # the last speed and its augmented A(v) (_augmented)
+        object.__setattr__(self, "_Acols_v", [None])  # the last speed and A(v) in the wheel-rail columns
         object.__setattr__(self, "_steps", [None, None])  # the last (v, h) and the linearisation's steps there
         # the columns of x the wheel-rail forces depend on: wheelset k's y, psi, y', psi'
         # (variable j of wheelset k at j * n_wheelset + k)
@@ -364,21 +364,21 @@ class Vehicle:
     def _augmented(self, v) -> np.ndarray:
         """[A(v) below the identity block, P_y, P_psi] (n + n_z, n_states + 2 n_wheelset), built once per speed:
         x' below the identity block is this times [x, lateral forces, yaw moments] (one product)."""
-        cache = self._AP_v
         v = float(v)
-        if cache[0] != v:
+        last = self._AP_v[0]  # (v, the matrix), replaced as one pair
+        if last is None or last[0] != v:
             n = self._n
-            cache[1] = np.ascontiguousarray(np.hstack([self.state_matrix(v)[n:], self._P_y, self._P_psi]))
-            cache[0] = v
-        return cache[1]
+            last = (v, np.ascontiguousarray(np.hstack([self.state_matrix(v)[n:], self._P_y, self._P_psi])))
+            self._AP_v[0] = last
+        return last[1]
 
     def _A_cols(self, v: float, A: np.ndarray) -> np.ndarray:
         """A(v)'s entries in the Jacobian's wheel-rail columns (flattened as ``_jac_flat``), once per speed."""
-        cache = self._Acols_v
-        if cache[0] != v:
-            cache[1] = A.reshape(-1)[self._jac_flat]
-            cache[0] = v
-        return cache[1]
+        last = self._Acols_v[0]  # (v, the entries), replaced as one pair
+        if last is None or last[0] != v:
+            last = (v, A.reshape(-1)[self._jac_flat])
+            self._Acols_v[0] = last
+        return last[1]
 
     def _perturbations(self, v: float, h: float):
         """The linearisation's perturbations of x (5, n_states), the same with a row of zeros (6, n_states) and its

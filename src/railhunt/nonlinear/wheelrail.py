@@ -201,7 +201,7 @@ class WheelRail:
         object.__setattr__(self, "_law", LAWS[self.law])
         object.__setattr__(self, "_options", {**self.law_options, "mu": self.mu})
         object.__setattr__(self, "_constants_by_shape", {})
-        object.__setattr__(self, "_perturbed", [None, None])  # the last perturbations of state_forces, gathered
+        object.__setattr__(self, "_perturbed", [None])  # the last perturbations of state_forces, gathered
         self._setup_coefficients()
 
     def _setup_coefficients(self):
@@ -339,11 +339,11 @@ class WheelRail:
         eta_w = None if eta is None else self._gather(eta, self._eidx, 1)[0]
         w = self._gather(x, self._xidx, 4)
         if perturbations is not None:
-            cache = self._perturbed
-            if cache[0] is not perturbations:
-                cache[1] = self._gather(perturbations, self._xidx, 4)  # (4, 2, rows, n_wheelset)
-                cache[0] = perturbations
-            w = w[:, :, None, :] + cache[1]
+            last = self._perturbed[0]  # (D, D gathered (4, 2, rows, n_wheelset)), replaced as one pair
+            if last is None or last[0] is not perturbations:
+                last = (perturbations, self._gather(perturbations, self._xidx, 4))
+                self._perturbed[0] = last
+            w = w[:, :, None, :] + last[1]
         return self._kernel(w, eta_w, v)[2]
 
     def forces(self, q, qd, eta, v):
