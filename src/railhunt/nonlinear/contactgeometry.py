@@ -80,18 +80,33 @@ class Geometry:
             pp = PchipInterpolator(self.y, rows, axis=1, extrapolate=False)
             # pp.c: (4 powers, intervals, rows), highest power first, in s = u - y_k
             coef = np.transpose(pp.c, (0, 2, 1))  # (4, rows, m)
-            nr, m = rows.shape[0], coef.shape[2]
+            nr = rows.shape[0]
             ne = 0 if self.extra is None else 3
             object.__setattr__(self, "_coef", {})
             slices = (("columns", slice(0, 4)), ("extra", slice(4, 4 + ne)), ("creep", slice(4 + ne, nr)),
                       ("all", slice(0, nr)))  # fmt: skip
             object.__setattr__(self, "_split", (4, 4 + ne))
-            for name, sl in slices:
-                c = np.ascontiguousarray(coef[:, sl, :])  # (4, k, m)
-                k = c.shape[1]
-                offsets = np.arange(4 * k) * m
-                flat = c.reshape(-1)
-                self._coef[name] = (flat, {dd: offsets.reshape((4, k) + (1,) * dd) for dd in range(4)}, k)
+            # the kernel's block (:meth:`wheels`): each wheel's rows with the left wheel's again after the right
+            # one's, so that a quantity's own (rows 0, 1) and other wheel's (rows 1, 2) are contiguous slices
+            order = [0, 1, 0, 2, 3, 2] + ([4, 5, 4, 6, 6] if ne else []) + list(range(4 + ne, nr))
+            coef = np.concatenate([coef, coef[:, order, :]], axis=1)
+            slices += (("wheels", slice(nr, nr + len(order))),)
+            # one interval more, at the table's end: the end value and slope (a uniform table's _locate clamps there),
+            # each as the last interval's cubic gives it at s = h (the same operations, so the same numbers)
+            h = self.y[-1] - self.y[-2] if not uniform else (self.y[-1] - self.y[0]) / (self.y.size - 1)
+            last = coef[:, :, -1]
+            end = last[0] * h
+            end += last[1]
+            end *= h
+            end += last[2]
+            end *= h
+            end += last[3]
+            pad = np.zeros(coef.shape[:2] + (1,))
+            pad[2, :, 0] = (3.0 * last[0] * h + 2.0 * last[1]) * h + last[2]
+            pad[3, :, 0] = end
+            coef = np.concatenate([coef, pad], axis=2)
+            for name, sl in slices:  # the cubic's coefficients of every row on every interval: (4 powers, rows, m)
+                self._coef[name] = np.ascontiguousarray(coef[:, sl, :])
             object.__setattr__(self, "_inv_h", (self.y.size - 1) / (self.y[-1] - self.y[0]))
             object.__setattr__(self, "_h", (self.y[-1] - self.y[0]) / (self.y.size - 1))
         object.__setattr__(self, "uniform", uniform)
@@ -100,23 +115,21 @@ class Geometry:
         """Interval index k and the offset s = u - y_k, clamped to the table (end values beyond it)."""
         y = self.y
         m = y.size - 1
-        if self.uniform:  # x = (u - y_0) / h clamped to [0, m]; k its integer part (at most m - 1), s = (x - k) h
+        if self.uniform:  # x = (u - y_0) / h clamped to [0, m]; k its integer part, s = (x - k) h (k = m: the end)
             x = (u - y[0]) * self._inv_h
             np.maximum(x, 0.0, out=x)
             np.minimum(x, float(m), out=x)
-            k = x.astype(np.intp)
-            np.minimum(k, m - 1, out=k)
-            x -= k
-            x *= self._h
-            return k, x
+            s, k = np.modf(x)  # (x - k is exact)
+            s *= self._h
+            return k.astype(np.intp), s
         k = np.clip(np.searchsorted(y, u) - 1, 0, m - 1)
         s = np.minimum(np.maximum(u, y[0]), y[-1]) - y[k]
         return k, s
 
     def _interpolate(self, which, u, derivative=False):
-        flat, offsets, _ = self._coef[which]
+        """The rows of block ``which`` at u, (rows, *u.shape): one gather of the cubic's coefficients, Horner's rule."""
         k, s = self._locate(u)
-        c = flat[k + offsets[k.ndim]]  # (4, rows, *u.shape)
+        c = self._coef[which].take(k, axis=2)  # (4, rows, *u.shape)
         if derivative:
             d = (3.0 * c[0] * s + 2.0 * c[1]) * s + c[2]
             inside = (u >= self.y[0]) & (u <= self.y[-1])
@@ -209,6 +222,37 @@ class Geometry:
         g = self._interpolate("all", np.asarray(u, dtype=float))
         i, j = self._split
         return g[:i], (g[i:j] if self.extra is not None else None), (g[j:] if self.creep is not None else None)
+
+    def wheels(self, u):
+        """The kernel's contact-point quantities at u, each wheel's rows with the left wheel's again last.
+
+        Parameters
+        ----------
+        u : numpy.ndarray
+            Relative lateral displacement per wheelset, m.
+
+        Returns
+        -------
+        wheel : numpy.ndarray
+            ``(6, *u.shape)``: r_left, r_right, r_left (m), delta_left, delta_right, delta_left (rad).
+        extras : numpy.ndarray or None
+            ``(5, *u.shape)``: e_left, e_right, e_left (m) and d roll / du twice (rad/m), or None
+            (as :meth:`extras`).
+        creeps : numpy.ndarray or None
+            As :meth:`creeps`.
+        """
+        if self.columns is None:
+            out = np.empty((6,) + u.shape)
+            gu = self.gamma * u
+            np.add(self.r0, gu, out=out[0])
+            np.subtract(self.r0, gu, out=out[1])
+            np.arctan(self.angle_slope * u, out=out[3])
+            np.negative(out[3], out=out[4])
+            out[2], out[5] = out[0], out[3]
+            return out, None, None
+        g = self._interpolate("wheels", u)
+        j = 6 if self.extra is None else 11
+        return g[:6], (g[6:11] if self.extra is not None else None), (g[j:] if self.creep is not None else None)
 
     def evaluate(self, u):
         """``(self(u), self.extras(u))`` in one gather of the interpolant's coefficients.

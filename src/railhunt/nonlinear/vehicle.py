@@ -330,6 +330,8 @@ class Vehicle:
         object.__setattr__(self, "_P_y", np.ascontiguousarray(P[:, wr.iy]))
         object.__setattr__(self, "_P_psi", np.ascontiguousarray(P[:, wr.ipsi]))
         object.__setattr__(self, "_A_v", [None, None])  # the last speed and its A(v): summed once per speed
+        object.__setattr__(self, "_AP_v", [None])  # the last speed and its augmented A(v) (_augmented)
+        object.__setattr__(self, "_Acols_v", [None])  # the last speed and A(v) in the wheel-rail columns
         object.__setattr__(self, "_steps", [None, None])  # the last (v, h) and the linearisation's steps there
         # the columns of x the wheel-rail forces depend on: wheelset k's y, psi, y', psi'
         # (variable j of wheelset k at j * n_wheelset + k)
@@ -359,8 +361,28 @@ class Vehicle:
             cache[0] = v
         return cache[1]
 
+    def _augmented(self, v) -> np.ndarray:
+        """[A(v) below the identity block, P_y, P_psi] (n + n_z, n_states + 2 n_wheelset), built once per speed:
+        x' below the identity block is this times [x, lateral forces, yaw moments] (one product)."""
+        v = float(v)
+        last = self._AP_v[0]  # (v, the matrix), replaced as one pair
+        if last is None or last[0] != v:
+            n = self._n
+            last = (v, np.ascontiguousarray(np.hstack([self.state_matrix(v)[n:], self._P_y, self._P_psi])))
+            self._AP_v[0] = last
+        return last[1]
+
+    def _A_cols(self, v: float, A: np.ndarray) -> np.ndarray:
+        """A(v)'s entries in the Jacobian's wheel-rail columns (flattened as ``_jac_flat``), once per speed."""
+        last = self._Acols_v[0]  # (v, the entries), replaced as one pair
+        if last is None or last[0] != v:
+            last = (v, A.reshape(-1)[self._jac_flat])
+            self._Acols_v[0] = last
+        return last[1]
+
     def _perturbations(self, v: float, h: float):
-        """The linearisation's perturbations of x (5, n_states) and its steps per column, cached per (v, h).
+        """The linearisation's perturbations of x (5, n_states), the same with a row of zeros (6, n_states) and its
+        steps per column, cached per (v, h).
 
         The steps: h in the lateral displacements, 0.1 h in the yaws, h v and 0.1 h v in their rates.
         """
@@ -370,7 +392,7 @@ class Vehicle:
             steps = np.array([h, 0.1 * h, h * v, 0.1 * h * v])
             D = np.zeros((5, self._S))
             D[1, wr.iy], D[2, wr.ipsi], D[3, n + wr.iy], D[4, n + wr.ipsi] = steps
-            cache[1] = (D, steps[:, None])
+            cache[1] = (D, np.vstack([D, np.zeros(self._S)]), steps[:, None])
             cache[0] = (v, h)
         return cache[1]
 
@@ -402,10 +424,10 @@ class Vehicle:
     def rhs(self, x, eta, v) -> np.ndarray:
         """x' for one state x = [q, q', z] (fast path of the integrator); ``eta`` None is a perfect track."""
         n = self._n
-        lat, yaw = self.wheelrail.state_forces(x, eta, v)
+        F = self.wheelrail.state_forces(x, eta, v)  # (2, nw): lateral forces, yaw moments
         out = np.empty(self._S)
         out[:n] = x[n : 2 * n]
-        out[n:] = self.state_matrix(v)[n:] @ x + self._P_y @ lat + self._P_psi @ yaw
+        out[n:] = self._augmented(v) @ np.concatenate((x, F.reshape(-1)))
         if self.suspension is not None:  # the nonlinear suspension laws (derivation/suspension.py)
             out[n:] += self._P @ self.suspension(x[:n], x[n : 2 * n])
         return out
@@ -449,28 +471,30 @@ class Vehicle:
         n, S = self._n, self._S
         wr = self.wheelrail
         v = float(v)
-        D, steps = self._perturbations(v, float(h))
-        X = x + D  # rows: x, y + h, psi + 0.1 h, y' + h v, psi' + 0.1 h v
+        D, D6, steps = self._perturbations(v, float(h))
+        # the states x + D: x, y + h, psi + 0.1 h, y' + h v, psi' + 0.1 h v (and x again at t + dt, with later)
         if later is None:
             E, V = eta, v
         else:
-            X = np.vstack([X, x])
+            D = D6
             E = None  # a perfect track
             if eta is not None:
                 E = np.repeat(np.asarray(eta, dtype=float)[None, :], 6, axis=0)
                 E[5] = later[1]
             V = np.full(6, float(v))
             V[5] = later[2]
-        lat, yaw = wr.state_forces(X, E, V)  # (rows, nw)
+        F = wr.state_forces(x, E, V, perturbations=D)  # (2, rows, nw): lateral forces, yaw moments
+        lat, yaw = F
         # d x'/d (variable j of wheelset k) = P [e_y(k) d lat_k + e_psi(k) d yaw_k], j * nw + k as in _jac_cols
-        dlat = ((lat[1:5] - lat[0]) / steps).reshape(-1)
-        dyaw = ((yaw[1:5] - yaw[0]) / steps).reshape(-1)
+        dF = (F[:, 1:5] - F[:, :1]) / steps
         A = self.state_matrix(v)
         J = A.copy()
-        J.reshape(-1)[self._jac_flat] += (self._P_y4 * dlat + self._P_psi4 * dyaw).reshape(-1)
+        J.reshape(-1)[self._jac_flat] = self._A_cols(v, A) + (
+            self._P_y4 * dF[0].reshape(-1) + self._P_psi4 * dF[1].reshape(-1)
+        ).reshape(-1)
         f0 = np.empty(S)
         f0[:n] = x[n : 2 * n]
-        f0[n:] = A[n:] @ x + self._P_y @ lat[0] + self._P_psi @ yaw[0]
+        f0[n:] = self._augmented(v) @ np.concatenate((x, F[:, 0].reshape(-1)))
         if self.suspension is not None:  # the nonlinear suspension laws, their Jacobian by forward differences
             Xs = x + np.vstack([np.zeros(S), h * np.eye(S)])
             Fs = self.suspension(Xs[:, :n], Xs[:, n : 2 * n])
