@@ -5,7 +5,8 @@ following's speed (:mod:`railhunt.reproduction.bifurcation`) as the nonlinear cr
 stepped continuation and a 0.05 m/s^2 ramp as its cross-checks (:mod:`railhunt.reproduction.hunting`).
 Independent methods must agree (issue 23's "done when"): the stepped continuation within its bisection's
 resolution of the path following, the ramp read at the definition's loss amplitude (the fold's
-amplitude on conical wheels, the walk's floor on S1002/60E1) at or below it by at most 3 %. The guide's
+amplitude where the critical speed is a fold, the walk's floor where it is the lowest speed of a
+quasi-periodic hunting) at or below it by at most 3 %. The guide's
 table of the report's cross-checks carries these runs' numbers.
 """
 
@@ -63,8 +64,10 @@ def test_the_continuation_agrees_with_the_path_following_within_its_resolution(c
 def test_the_slow_ramp_read_at_the_definitions_loss_lies_at_or_below_within_3_percent(checked):
     at = checked.against_path()["ramp_at_definition"]
     assert at is not None, "the ramp's envelope never falls below the definition's loss amplitude"
-    expected = "fold amplitude" if checked.contact == "conical" else "walk floor"
-    assert at["criterion"] == expected
+    path = checked.path
+    at_fold = any(abs(f - path.nonlinear_critical_speed) < 1e-3 for f in path.folds)
+    assert at["criterion"] == ("fold amplitude" if at_fold else "walk floor")
+    assert at_fold or path.critical_kind == "quasi-periodic"  # a speed that is no fold is the walk's lowest
     assert -3.0 <= at["percent"] <= 0.0, at["text"]
     # what the report says: no disagreement but the ramp's own reading (half its settled amplitude)
     assert all("the ramp's own reading" in line for line in disagreements([checked]))
