@@ -330,7 +330,6 @@ class Vehicle:
         object.__setattr__(self, "_P_y", np.ascontiguousarray(P[:, wr.iy]))
         object.__setattr__(self, "_P_psi", np.ascontiguousarray(P[:, wr.ipsi]))
         object.__setattr__(self, "_A_v", [None, None])  # the last speed and its A(v): summed once per speed
-        object.__setattr__(self, "_AP_v", [None])  # the last speed and its augmented A(v) (_augmented)
         object.__setattr__(self, "_Acols_v", [None])  # the last speed and A(v) in the wheel-rail columns
         object.__setattr__(self, "_steps", [None, None])  # the last (v, h) and the linearisation's steps there
         # the columns of x the wheel-rail forces depend on: wheelset k's y, psi, y', psi'
@@ -360,17 +359,6 @@ class Vehicle:
             cache[1] = sum_of_terms(terms, v)
             cache[0] = v
         return cache[1]
-
-    def _augmented(self, v) -> np.ndarray:
-        """[A(v) below the identity block, P_y, P_psi] (n + n_z, n_states + 2 n_wheelset), built once per speed:
-        x' below the identity block is this times [x, lateral forces, yaw moments] (one product)."""
-        v = float(v)
-        last = self._AP_v[0]  # (v, the matrix), replaced as one pair
-        if last is None or last[0] != v:
-            n = self._n
-            last = (v, np.ascontiguousarray(np.hstack([self.state_matrix(v)[n:], self._P_y, self._P_psi])))
-            self._AP_v[0] = last
-        return last[1]
 
     def _A_cols(self, v: float, A: np.ndarray) -> np.ndarray:
         """A(v)'s entries in the Jacobian's wheel-rail columns (flattened as ``_jac_flat``), once per speed."""
@@ -427,7 +415,9 @@ class Vehicle:
         F = self.wheelrail.state_forces(x, eta, v)  # (2, nw): lateral forces, yaw moments
         out = np.empty(self._S)
         out[:n] = x[n : 2 * n]
-        out[n:] = self._augmented(v) @ np.concatenate((x, F.reshape(-1)))
+        # three products, summed in this order: one product with [A(v), P_y, P_psi] is 2e-16 apart, and
+        # that moves the S1002/60E1 quasi-periodic hunting (its amplitude at the walk's lowest speed)
+        out[n:] = self.state_matrix(v)[n:] @ x + self._P_y @ F[0] + self._P_psi @ F[1]
         if self.suspension is not None:  # the nonlinear suspension laws (derivation/suspension.py)
             out[n:] += self._P @ self.suspension(x[:n], x[n : 2 * n])
         return out
@@ -494,7 +484,7 @@ class Vehicle:
         ).reshape(-1)
         f0 = np.empty(S)
         f0[:n] = x[n : 2 * n]
-        f0[n:] = self._augmented(v) @ np.concatenate((x, F[:, 0].reshape(-1)))
+        f0[n:] = A[n:] @ x + self._P_y @ F[0, 0] + self._P_psi @ F[1, 0]  # as rhs forms it, bit for bit
         if self.suspension is not None:  # the nonlinear suspension laws, their Jacobian by forward differences
             Xs = x + np.vstack([np.zeros(S), h * np.eye(S)])
             Fs = self.suspension(Xs[:, :n], Xs[:, n : 2 * n])
