@@ -19,6 +19,7 @@ import railhunt
 from railhunt.errors import RailhuntError
 from railhunt.nonlinear.assessment import StabilityAssessment
 from railhunt.nonlinear.bifurcation import CyclePoint, NonlinearCriticalSpeed
+from railhunt.nonlinear.deceleration import against_definition
 from railhunt.reproduction import hunting, hunting_tables
 from railhunt.reproduction.claims import Claim, judge_nonlinear
 from railhunt.reproduction.hunting_tables import hunting_sections
@@ -193,12 +194,12 @@ def test_the_ramp_is_read_at_the_definitions_loss_only_where_it_has_one():
     env = {"speed": np.array([30.0, 28.0, 26.0, 24.0]), "amplitude": np.array([3e-3, 1e-3, 3e-4, 1e-4])}
     rmp = NonlinearCriticalSpeed("ramp", 30.0, 28.0, (), env)
     paths = _paths()
-    assert hunting.ramp_at_definition(rmp, paths["conical"])["speed"] == 28.0  # the first peak below 1.1 mm
-    assert hunting.ramp_at_definition(rmp, paths["S1002/60E1"])["speed"] == 24.0  # the first below 0.2 mm
+    assert against_definition(rmp, paths["conical"])["speed"] == 28.0  # the first peak below 1.1 mm
+    assert against_definition(rmp, paths["S1002/60E1"])["speed"] == 24.0  # the first below 0.2 mm
     supercritical = NonlinearCriticalSpeed("path", 30.0, 30.0, critical_amplitude=0.0, critical_kind="periodic")
-    assert hunting.ramp_at_definition(rmp, supercritical) is None
+    assert against_definition(rmp, supercritical) is None
     no_envelope = NonlinearCriticalSpeed("ramp", 30.0, 28.0)
-    assert hunting.ramp_at_definition(no_envelope, paths["S1002/60E1"]) is None
+    assert against_definition(no_envelope, paths["S1002/60E1"]) is None
 
 
 def test_fast_leaves_the_s1002_continuation_out(coach, fake):

@@ -34,7 +34,7 @@ from railhunt.nonlinear.limitcycle import limit_cycle
 from railhunt.nonlinear.simulate import integrate
 from railhunt.response.track import FlatTrack
 
-__all__ = ["against_fold_amplitude", "envelope", "loss_speed", "ramp"]
+__all__ = ["against_definition", "against_fold_amplitude", "envelope", "loss_speed", "ramp"]
 
 
 def envelope(speeds, u) -> tuple[np.ndarray, np.ndarray]:
@@ -250,3 +250,41 @@ def against_fold_amplitude(result, reference) -> dict | None:
         return None
     c["text"] = c["text"].replace("ramp:", f"ramp below the fold's amplitude {amplitude * 1e3:.2f} mm:", 1)
     return {**c, "threshold": amplitude, "criterion": "fold amplitude"}
+
+
+def against_definition(result, reference) -> dict | None:
+    """A ramp's envelope read at the amplitude at which the definition loses the hunting, against ``reference``.
+
+    Where the path following's critical speed is a fold, that amplitude is the fold's
+    (:func:`against_fold_amplitude`: the smallest stable cycle). Where it
+    is the lowest speed of a quasi-periodic hunting followed by constant-speed runs (the walk of
+    :mod:`railhunt.nonlinear.hunting`), it is the walk's floor: the amplitude below which a run counts as
+    lost. The same envelope is read again (:func:`loss_speed`), so a
+    ramp that lags the definition's loss (a slow passage) lies below the reference.
+
+    Parameters
+    ----------
+    result : NonlinearCriticalSpeed
+        A ramp's result (its envelope in ``ramp``).
+    reference : NonlinearCriticalSpeed
+        The path following's result.
+
+    Returns
+    -------
+    dict or None
+        :meth:`NonlinearCriticalSpeed.comparison`'s keys with ``threshold`` (m) and ``criterion`` ("fold
+        amplitude" or "walk floor"); None without an envelope, a reference speed or a crossing.
+    """
+    at_fold = against_fold_amplitude(result, reference)
+    if at_fold is not None:
+        return at_fold
+    walk, env = reference.settings.get("hunting_walk"), result.ramp
+    if reference.critical_kind != "quasi-periodic" or walk is None or env is None or not len(env.get("amplitude", ())):
+        return None
+    floor = float(walk.settings["floor"])
+    speed = loss_speed(env["speed"], env["amplitude"], floor)
+    c = NonlinearCriticalSpeed("ramp", result.linear_critical_speed, speed).comparison(reference)
+    if c is None:
+        return None
+    c["text"] = c["text"].replace("ramp:", f"ramp below the walk's floor {floor * 1e3:.2f} mm:", 1)
+    return {**c, "threshold": floor, "criterion": "walk floor"}

@@ -8,7 +8,8 @@ nonlinear vehicle's linearisation), the stepped continuation of the limit cycle
 (:func:`railhunt.nonlinear.ramp`) and the EN 14363 instability criteria (:func:`railhunt.nonlinear.assess`)
 of runs at 0.9 and 1.1 times the nonlinear critical speed. The continuation and the ramp are cross-checks:
 each is reported against the path following's speed (:meth:`NonlinearCriticalSpeed.comparison`), and the
-ramp's envelope is read again at the definition's own loss amplitude (:func:`ramp_at_definition`).
+ramp's envelope is read again at the definition's own loss amplitude
+(:func:`~railhunt.nonlinear.deceleration.against_definition`).
 
 The settings are stated (:data:`CONTINUATION`, :data:`RAMPS`, :data:`ASSESSMENT`): on conical wheels a
 coarse continuation (2.5 m/s steps bisected three times: 0.31 m/s); on S1002/60E1 the defaults of
@@ -28,7 +29,7 @@ from dataclasses import dataclass
 from railhunt.errors import RailhuntError
 from railhunt.nonlinear.assessment import StabilityAssessment, assess
 from railhunt.nonlinear.bifurcation import NonlinearCriticalSpeed, hopf_speed
-from railhunt.nonlinear.deceleration import against_fold_amplitude, loss_speed, ramp
+from railhunt.nonlinear.deceleration import against_definition, ramp
 from railhunt.nonlinear.simulate import simulate
 from railhunt.nonlinear.stepping import continuation
 from railhunt.nonlinear.vehicle import vehicle
@@ -36,7 +37,6 @@ from railhunt.nonlinear.vehicle import vehicle
 __all__ = [
     "ContactHunting",
     "gather_hunting",
-    "ramp_at_definition",
     "MODES",
     "CONTACTS",
     "CONTINUATION",
@@ -80,8 +80,8 @@ CONTINUATION = {
 #: at most 120 s; a fixed 5 s left the conical ramp at 4.5 mm, below its 8 mm cycle and below the fold's
 #: 7.05 mm, so the definition's reading found no crossing), then the deceleration to below the path
 #: following's critical speed; the ramp's own speed is where the leading wheelset's amplitude falls below
-#: half its settled value, and :func:`ramp_at_definition` reads the same envelope at the definition's loss
-#: amplitude.
+#: half its settled value, and :func:`~railhunt.nonlinear.deceleration.against_definition` reads the same
+#: envelope at the definition's loss amplitude.
 RAMPS = {
     "conical": {"vstart": 25.0, "vend": 21.0, "rate": 0.05, "settle": None},
     "S1002/60E1": {"vstart": 29.5, "vend": 25.0, "rate": 0.05, "settle": None},
@@ -144,7 +144,8 @@ class ContactHunting:
         -------
         dict
             ``continuation`` and ``ramp``: :meth:`NonlinearCriticalSpeed.comparison` (None without the path
-            following, a result or a speed); ``ramp_at_definition``: :func:`ramp_at_definition`.
+            following, a result or a speed); ``ramp_at_definition``:
+            :func:`~railhunt.nonlinear.deceleration.against_definition`.
         """
         if self.path is None:
             return {"continuation": None, "ramp": None, "ramp_at_definition": None}
@@ -152,7 +153,7 @@ class ContactHunting:
         return {
             "continuation": cont,
             "ramp": self.ramp.comparison(self.path),
-            "ramp_at_definition": ramp_at_definition(self.ramp, self.path),
+            "ramp_at_definition": against_definition(self.ramp, self.path),
         }
 
     def to_dict(self) -> dict:
@@ -169,44 +170,6 @@ class ContactHunting:
             "assessments": [{"factor": f, **a.to_dict()} for f, a in self.assessments],
             "seconds": self.seconds,
         }
-
-
-def ramp_at_definition(result, reference) -> dict | None:
-    """A ramp's envelope read at the amplitude at which the definition loses the hunting, against ``reference``.
-
-    Where the path following's critical speed is a fold, that amplitude is the fold's
-    (:func:`~railhunt.nonlinear.deceleration.against_fold_amplitude`: the smallest stable cycle). Where it
-    is the lowest speed of a quasi-periodic hunting followed by constant-speed runs (the walk of
-    :mod:`railhunt.nonlinear.hunting`), it is the walk's floor: the amplitude below which a run counts as
-    lost. The same envelope is read again (:func:`~railhunt.nonlinear.deceleration.loss_speed`), so a
-    ramp that lags the definition's loss (a slow passage) lies below the reference.
-
-    Parameters
-    ----------
-    result : NonlinearCriticalSpeed
-        A ramp's result (its envelope in ``ramp``).
-    reference : NonlinearCriticalSpeed
-        The path following's result.
-
-    Returns
-    -------
-    dict or None
-        :meth:`NonlinearCriticalSpeed.comparison`'s keys with ``threshold`` (m) and ``criterion`` ("fold
-        amplitude" or "walk floor"); None without an envelope, a reference speed or a crossing.
-    """
-    at_fold = against_fold_amplitude(result, reference)
-    if at_fold is not None:
-        return at_fold
-    walk, env = reference.settings.get("hunting_walk"), result.ramp
-    if reference.critical_kind != "quasi-periodic" or walk is None or env is None or not len(env.get("amplitude", ())):
-        return None
-    floor = float(walk.settings["floor"])
-    speed = loss_speed(env["speed"], env["amplitude"], floor)
-    c = NonlinearCriticalSpeed("ramp", result.linear_critical_speed, speed).comparison(reference)
-    if c is None:
-        return None
-    c["text"] = c["text"].replace("ramp:", f"ramp below the walk's floor {floor * 1e3:.2f} mm:", 1)
-    return {**c, "threshold": floor, "criterion": "walk floor"}
 
 
 def _vehicle(model, params, contact: str, table):

@@ -73,7 +73,7 @@ def disagreements(results) -> list[str]:
     following's speed; the ramp (0.05 m/s^2) when it lies at or below it by at most 3 % (issue 23: a ramp
     lags the loss, a slow passage), both as it reads itself (half its settled amplitude, a threshold of
     its own) and read at the definition's loss amplitude
-    (:func:`~railhunt.reproduction.hunting.ramp_at_definition`).
+    (:func:`~railhunt.nonlinear.deceleration.against_definition`).
 
     Parameters
     ----------
