@@ -128,10 +128,49 @@ def test_the_ramp_reports_both_criteria_against_the_path(capsys, monkeypatch):
     assert f["criterion"] == "fold amplitude" and f["threshold"] == pytest.approx(0.006)
     assert f["speed"] == 19.0 and f["reference_speed"] == 19.4 and f["side"] == "below"
     assert f["difference"] == pytest.approx(-0.4) and f["percent"] == pytest.approx(-100 * 0.4 / 19.4)
+    assert c["at_definition"] == f  # at a fold the definition loses the hunting at the fold's amplitude
     assert main(["nonlinear", "critical-speed", "--method", "ramp", "--against-path"]) == 0
     out = capsys.readouterr().out
     assert "-0.800 m/s (-4.12 %) below the path's 19.400 m/s" in out
-    assert "below the fold's amplitude 6.00 mm: 19.000 m/s, -0.400 m/s (-2.06 %) below the path's" in out
+    assert out.count("below the fold's amplitude 6.00 mm: 19.000 m/s, -0.400 m/s (-2.06 %) below the path's") == 1
+
+
+def _quasi_periodic_path_result():
+    """A path following whose critical speed is a quasi-periodic hunting's lowest speed (the walk's floor 0.2 mm)."""
+    from railhunt.nonlinear.bifurcation import NonlinearCriticalSpeed
+    from railhunt.nonlinear.hunting import Walk
+
+    walk = Walk((), 18.9, 18.8, None, None, {"floor": 2e-4})
+    settings = {"hunting_walk": walk}
+    return NonlinearCriticalSpeed(
+        "path", 20.5, 18.9, (), {}, settings, (), "supercritical", (), 3.5e-4, "quasi-periodic"
+    )
+
+
+@pytest.mark.slow
+def test_the_ramp_is_read_at_the_walk_floor_against_a_quasi_periodic_hunting(capsys, monkeypatch):
+    """--method ramp --against-path where the definition's speed is a quasi-periodic hunting's lowest (no fold):
+    no fold-amplitude reading, and the envelope read at the walk's floor (``against.at_definition``)."""
+    import json
+
+    import railhunt.nonlinear.critical as critical
+    from railhunt.cli import main
+
+    env = {"speed": np.array([21.0, 20.0, 19.0, 18.5, 18.0]), "amplitude": np.array([8, 3, 1, 0.3, 0.1]) * 1e-3}
+    ramp_result = _ramp_result().__class__("ramp", 20.5, 19.6, (), env, {"threshold": 0.004})
+    monkeypatch.setattr(critical, "path", lambda *a, **k: _quasi_periodic_path_result())
+    monkeypatch.setattr(critical, "ramp", lambda *a, **k: ramp_result)
+    assert main(["nonlinear", "critical-speed", "--method", "ramp", "--against-path", "--json"]) == 0
+    c = json.loads(capsys.readouterr().out)["against"]
+    assert c["at_fold_amplitude"] is None
+    d = c["at_definition"]
+    assert d["criterion"] == "walk floor" and d["threshold"] == pytest.approx(2e-4)
+    assert d["speed"] == 18.0 and d["reference_speed"] == 18.9 and d["side"] == "below"  # 0.1 mm at 18.0 m/s
+    assert d["difference"] == pytest.approx(-0.9)
+    assert main(["nonlinear", "critical-speed", "--method", "ramp", "--against-path"]) == 0
+    out = capsys.readouterr().out
+    assert "below the walk's floor 0.20 mm: 18.000 m/s, -0.900 m/s (-4.76 %) below the path's 18.900 m/s" in out
+    assert "fold's amplitude" not in out
 
 
 def test_against_fold_amplitude_needs_an_envelope_and_a_fold():

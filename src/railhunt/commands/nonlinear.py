@@ -234,7 +234,7 @@ def _cmd_critical(args) -> int:
     """nonlinear critical speed: path following of the periodic orbits (default), a ramp or stepped simulations"""
     from railhunt.io.nonlinear import write_critical
     from railhunt.nonlinear.critical import continuation, ramp
-    from railhunt.nonlinear.deceleration import against_fold_amplitude
+    from railhunt.nonlinear.deceleration import against_definition, against_fold_amplitude
 
     model, params = model_and_parameters(args)
     veh = nonlinear_vehicle(args, model, params)
@@ -273,8 +273,11 @@ def _cmd_critical(args) -> int:
             "reference_speed": reference.nonlinear_critical_speed,
             "text": f"{result.method}: no comparison (a critical speed is missing)",
         }
-        if result.method == "ramp":  # the same envelope read at the fold's amplitude (the smallest lag)
+        if result.method == "ramp":  # the same envelope read at the fold's amplitude (the smallest lag), and at
+            # the amplitude at which the definition loses the hunting (the fold's, or the walk's floor where the
+            # critical speed is the lowest speed of a quasi-periodic hunting)
             comparison["at_fold_amplitude"] = against_fold_amplitude(result, reference)
+            comparison["at_definition"] = against_definition(result, reference)
         comparison["reference_folds"] = list(reference.folds)
         comparison["reference_hopf_criticality"] = reference.hopf_criticality
         result.settings["against"] = comparison  # critical.json keeps it too
@@ -319,8 +322,10 @@ def _cmd_critical(args) -> int:
         print(f"  {result.settings['no_hunting']}")
     if comparison is not None:
         print(f"  against the path following (the definition): {comparison['text']}")
-        if comparison.get("at_fold_amplitude"):
-            print(f"  against the path following (the definition): {comparison['at_fold_amplitude']['text']}")
+        at_fold, at_definition = comparison.get("at_fold_amplitude"), comparison.get("at_definition")
+        for reading in (at_fold, None if at_definition == at_fold else at_definition):
+            if reading:
+                print(f"  against the path following (the definition): {reading['text']}")
     for note in (result.settings.get("note"),):
         if note:
             print(f"railhunt: note: {note}", file=sys.stderr)
