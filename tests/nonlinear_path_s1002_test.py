@@ -162,9 +162,11 @@ def _run_from(veh, v, x0, duration=60.0):
 
 @pytest.fixture(scope="module", params=["she", "polach"])
 def default_vehicle(request):
-    """The default critical-speed (path following, with the hunting walk) on the default vehicle.
+    """The default critical-speed (path following, with the hunting walk) on the command's vehicle.
 
-    Kalker's linear creep is not among the laws: it has no bounded hunting (see
+    As ``railhunt nonlinear critical-speed --wheel S1002 --rail 60E1 --creep LAW`` builds it: with Polach's law
+    its spin formula, the semi-axes of the centred contact's ellipse (vehicle()'s default on profiles). Kalker's
+    linear creep is not among the laws: it has no bounded hunting (see
     :func:`test_kalker_linear_law_has_no_bounded_hunting_and_says_so`)."""
     from railhunt.nonlinear.critical import path
 

@@ -8,8 +8,8 @@ g(u) = u - u^2/3 + u^3/27: a perturbation along the (lateral) force sees the tan
 one across it (longitudinal) the secant g(u)/u = 1 - u/3 + u^2/27. So the Hopf point of coach17 on S1002/60E1
 depends on the law (30.175 m/s with SHE, 29.044 m/s with Kalker's linear law; docs/guide/nonlinear.md), while on
 conical wheels (no contact angle, no spin at the centred running) every law gives 24.180 m/s. Polach's law with its
-spin formula (semi-axes given, as the CLI gives them) reduces the spin force only as the translational creepage
-grows (F_yS = -f23 phi / (1 + eps_M^2)^2, eps_M proportional to it), so at the centred running it is Kalker's.
+spin formula (semi-axes given; vehicle()'s default on profiles) reduces the spin force only as the translational
+creepage grows (F_yS = -f23 phi / (1 + eps_M^2)^2, eps_M proportional to it): at the centred running it is Kalker's.
 """
 
 import numpy as np
@@ -70,24 +70,26 @@ def test_polach_with_its_spin_formula_linearises_to_kalker_at_the_centred_contac
     model, params, table = coach17_s1002
     hz, _ = centred_contact(table, params["Q"])
     _, _, J_lin = _centred(model, params, table, "linear")
-    _, _, J_polach = _centred(model, params, table, "polach", semi_axes=(hz.a, hz.b))
+    veh, _, J_polach = _centred(model, params, table, "polach")  # vehicle()'s default: the centred ellipse
+    assert veh.wheelrail.law_options["semi_axes"] == (hz.a, hz.b)
     assert np.max(np.abs(J_polach - J_lin)) <= 1e-9 * np.max(np.abs(J_lin))
+    _, _, J_creepage = _centred(model, params, table, "polach", semi_axes=None)  # the spin inside the saturation
+    assert np.max(np.abs(J_creepage - J_lin)) > 1e-3 * np.max(np.abs(J_lin))
 
 
 def test_the_hopf_point_on_s1002_follows_the_laws_tangent_at_the_centred_contact(coach17_s1002):
     """The linear critical speed of coach17 on S1002/60E1 (flange in the table): Kalker's linear law and Polach's
-    with its spin formula (the command's) share one Hopf point; SHE's lower tangent moves it up; Polach's law
-    without the spin formula (the spin as lateral creepage, ``vehicle(creep="polach")`` without ``semi_axes``)
-    saturates the spin force too, less than SHE. The guide prints these (docs/guide/nonlinear.md)."""
+    with its spin formula (``vehicle(creep="polach")``'s default, the semi-axes of the centred ellipse) share one
+    Hopf point; SHE's lower tangent moves it up; Polach's law without the spin formula (the spin as lateral
+    creepage, ``semi_axes=None``) saturates the spin force too, less than SHE. The guide prints these."""
     from railhunt.nonlinear.bifurcation import hopf_speed
 
     model, params, table = coach17_s1002
-    hz, _ = centred_contact(table, params["Q"])
     speeds = {}
     for name, law, options in (
         ("linear", "linear", {}),
-        ("polach, spin formula", "polach", {"semi_axes": (hz.a, hz.b)}),
-        ("polach, spin as creepage", "polach", {}),
+        ("polach, spin formula", "polach", {}),  # vehicle()'s default: the semi-axes of the centred ellipse
+        ("polach, spin as creepage", "polach", {"semi_axes": None}),
         ("she", "she", {}),
     ):
         veh = vehicle(model, params, contact=table, creep=law, flange="geometry", law_options=options)

@@ -65,11 +65,7 @@ def nonlinear_vehicle(args, model, params):
         contact = {"contact": chosen.table}
         if args.coefficients == "contact":
             coefficients = "contact"  # the Hertz-Kalker values of the profiles (per point, or centred if constant)
-        if args.creep == "polach":
-            from railhunt.contact.linear import centred_contact
-
-            hz, _ = centred_contact(chosen.table, float(cp["wheel_load"][0]))
-            law_options["semi_axes"] = (hz.a, hz.b)
+        # with Polach's law vehicle() takes the semi-axes of the spin formula from the centred ellipse
     elif args.coefficients == "contact":
         raise RailhuntError("--coefficients contact needs a wheel/rail pair (--wheel S1002 --rail 60E1)")
     if args.creep == "polach":

@@ -4,9 +4,12 @@ On S1002/60E1 the hunting of coach17 at high speed (the leading bogie in flange 
 or an irregular motion, not a periodic orbit the shooting converges to, and its amplitude wanders by a
 factor of two within a few seconds. :func:`walk` follows it down from ``vmax`` in steps of ``step``,
 each speed started from the last state of the one above (the motion an engineer sees when a test
-train slows down in steps), and bisects the speed at which it is lost. Unlike the settling of
-:func:`~railhunt.nonlinear.limitcycle.limit_cycle` (two windows within 2 %, or three falling windows
-whose Aitken extrapolation is near zero), a wandering amplitude never counts as a decay here: the
+train slows down in steps), and bisects the speed at which it is lost. Whether this motion is kept at a speed
+depends on the state it enters that speed with, so the walk ends only where the speed one resolution
+below its lowest loses the hunting entered from the lowest speed's own state (a bisection's loss entered
+from a higher speed's state is tried again from there, and the walk goes on down while it is kept).
+Unlike the settling of :func:`~railhunt.nonlinear.limitcycle.limit_cycle` (two windows within 2 %, or
+three falling windows whose Aitken extrapolation is near zero), a wandering amplitude never counts as a decay here: the
 motion is lost only when a window's amplitude falls below ``floor`` within a 60 s constant-speed run
 (:func:`settle`).
 
@@ -195,6 +198,11 @@ def walk(
 ) -> Walk:
     """Follow the hunting motion from ``vmax`` down in steps of ``step`` and bisect where it is lost.
 
+    Each speed is entered from the last state of the lowest speed kept so far. Where the bisection's
+    last loss was entered from the state of a higher speed than the lowest one kept, that speed is run
+    again from the lowest one's state; while it is kept there, the walk goes on down in steps of the
+    resolution ``step / 2**refine``, each from the state just above, until a speed is lost.
+
     Parameters
     ----------
     vehicle : Vehicle
@@ -230,6 +238,7 @@ def walk(
             if last is None:
                 break
             lo, hi = float(v), last[0]
+            lost_from = last[0]  # the speed whose state the loss at lo was started from
             for _ in range(refine):
                 mid = 0.5 * (lo + hi)
                 ok, amps, x_mid = run(mid, last[1])
@@ -237,8 +246,19 @@ def walk(
                     points.append(CyclePoint(mid, amps[-1], None, True, "hunting", (), True))
                     hi, last = mid, (mid, x_mid)
                 else:
-                    lo = mid
-            lost = lo
+                    lo, lost_from = mid, last[0]
+            # the loss must hold from the lowest speed's own state: one entered from a higher speed's state
+            # may have been lost where the hunting, entered from lower, persists (S1002/60E1, Polach: lost at
+            # 24.375 m/s from 24.688 m/s, while 60 s at 24.29 m/s from 24.531 m/s keep it)
+            resolution = step / 2**refine
+            while lost_from != last[0] and lo >= vmin - 1e-9:
+                ok, amps, x_lo = run(lo, last[1])
+                if not ok:
+                    break
+                points.append(CyclePoint(lo, amps[-1], None, True, "hunting", (), True))
+                last = (lo, x_lo)
+                lo, lost_from = lo - resolution, None  # the next speed down, from this state
+            lost = lo if lo >= vmin - 1e-9 else None
             break
         points.append(CyclePoint(float(v), amps[-1], None, True, "hunting", (), True))
         last = (float(v), x_new)

@@ -497,6 +497,18 @@ class Vehicle:
         return f0, J, ft
 
 
+def _polach_semi_axes(creep, contact, cp, law_options):
+    """``law_options`` with Polach's ``semi_axes`` from the centred Hertz ellipse of a profile table, unless given."""
+    options = dict(law_options or {})
+    if creep != "polach" or "semi_axes" in options or not hasattr(contact, "curvature_wheel_left"):
+        return options
+    from railhunt.contact.linear import centred_contact
+
+    hz, _ = centred_contact(contact, float(cp["wheel_load"][0]))
+    options["semi_axes"] = (hz.a, hz.b)
+    return options
+
+
 def vehicle(
     model,
     params,
@@ -546,7 +558,12 @@ def vehicle(
         Flange spring (N/m) and clearance (m); the defaults are the flange of True's and
         Cooperrider's bogie model (k0 = 14.6 MN/m, delta = 9.1 mm).
     law_options : dict, optional
-        Extra arguments of the creep law (Polach's ``k_a``, ``k_s``, ``semi_axes``, ...).
+        Extra arguments of the creep law (Polach's ``k_a``, ``k_s``, ``semi_axes``, ...). With Polach's law on a
+        profile pair's table (one that gives the profiles' curvatures) ``semi_axes`` defaults to the Hertz
+        ellipse of the centred contact under the leading wheelset's load
+        (:func:`railhunt.contact.linear.centred_contact`), so that the spin enters by Polach's spin formula,
+        which linearises to Kalker's; ``semi_axes=None`` takes the spin as lateral creepage inside the
+        saturation instead.
     coefficients : dict or "contact", optional
         Kalker's ``f11``, ``f22``, ``f23``, ``f33`` per wheel at the centred position instead of the model's
         (e.g. from the Hertz ellipse of the contact, :func:`railhunt.contact.linear.centred_contact`), or
@@ -611,6 +628,7 @@ def vehicle(
         # Iwnicki (ed.) 2006 ch. 7). With the model's nominal r0 instead, a table whose r(0) differs from it
         # (S1002/60E1: 0.45991 m against 0.46 m) makes the centred wheels creep longitudinally at rest.
         geometry = table_geometry(contact, name=getattr(contact, "name", "table"))
+        law_options = _polach_semi_axes(creep, contact, cp, law_options)
         r_ref = geometry.r0 if reference_radius is None else float(reference_radius)
         if not (np.isfinite(r_ref) and r_ref > 0):
             raise RailhuntError(f"reference_radius: must be a positive length in m, got {reference_radius!r}")
