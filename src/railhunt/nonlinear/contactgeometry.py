@@ -110,21 +110,36 @@ class Geometry:
             object.__setattr__(self, "_inv_h", (self.y.size - 1) / (self.y[-1] - self.y[0]))
             object.__setattr__(self, "_h", (self.y[-1] - self.y[0]) / (self.y.size - 1))
         object.__setattr__(self, "uniform", uniform)
+        object.__setattr__(self, "_by_shape", {})
 
     def _locate(self, u):
         """Interval index k and the offset s = u - y_k, clamped to the table (end values beyond it)."""
         y = self.y
         m = y.size - 1
         if self.uniform:  # x = (u - y_0) / h clamped to [0, m]; k its integer part, s = (x - k) h (k = m: the end)
-            x = (u - y[0]) * self._inv_h
-            np.maximum(x, 0.0, out=x)
-            np.minimum(x, float(m), out=x)
+            c = self._uniform_constants(u.shape)  # y_0, 1 / h, 0, m, h at u's shape (no scalar operands)
+            x = u - c[0]
+            x *= c[1]
+            np.maximum(x, c[2], x)
+            np.minimum(x, c[3], x)
             s, k = np.modf(x)  # (x - k is exact)
-            s *= self._h
+            s *= c[4]
             return k.astype(np.intp), s
         k = np.clip(np.searchsorted(y, u) - 1, 0, m - 1)
         s = np.minimum(np.maximum(u, y[0]), y[-1]) - y[k]
         return k, s
+
+    def _uniform_constants(self, shape):
+        """y_0, 1 / h, 0, m and h of a uniform table as arrays of ``shape``, built once per shape (NumPy's operations
+        on small arrays cost more with a scalar operand; the values, so the results, are the same)."""
+        c = self._by_shape.get(shape)
+        if c is None:
+            y = self.y
+            values = (y[0], self._inv_h, 0.0, float(y.size - 1), self._h)
+            c = tuple(np.full(shape, value, dtype=float) for value in values)
+            if len(self._by_shape) < 64:
+                self._by_shape[shape] = c
+        return c
 
     def _interpolate(self, which, u, derivative=False):
         """The rows of block ``which`` at u, (rows, *u.shape): one gather of the cubic's coefficients, Horner's rule."""

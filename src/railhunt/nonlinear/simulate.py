@@ -132,7 +132,14 @@ def _divergence_bound(model, n: int) -> np.ndarray:
 
 
 def _check_diverged(x, bound: np.ndarray, t: float, model, speed: float) -> None:
-    """Stop a run whose state is not finite, or beyond :data:`DIVERGENCE_BOUNDS` (checked at every evaluation)."""
+    """Stop a run whose state is not finite, or beyond :data:`DIVERGENCE_BOUNDS` (checked at every evaluation).
+
+    The fast path (one state, the integrator's): a finite ``x @ x`` means every entry is finite (an entry so large
+    that its square overflows only sends the state to the full check below, which decides), then one comparison with
+    the bounds; a state it does not pass goes to the full check, which raises its errors or passes it.
+    """
+    if type(x) is np.ndarray and x.ndim == 1 and math.isfinite(x @ x) and (np.abs(x[: bound.size]) <= bound).all():
+        return
     x = np.asarray(x)
     q = x[: bound.size]
     b = bound.reshape((-1,) + (1,) * (q.ndim - 1))
