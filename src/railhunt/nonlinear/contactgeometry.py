@@ -120,8 +120,8 @@ class Geometry:
             c = self._uniform_constants(u.shape)  # y_0, 1 / h, 0, m, h at u's shape (no scalar operands)
             x = u - c[0]
             x *= c[1]
-            np.maximum(x, c[2], x)
-            np.minimum(x, c[3], x)
+            np.maximum(x, c[2], out=x)
+            np.minimum(x, c[3], out=x)
             s, k = np.modf(x)  # (x - k is exact)
             s *= c[4]
             return k.astype(np.intp), s

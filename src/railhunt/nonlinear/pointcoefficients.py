@@ -100,7 +100,7 @@ class PointCoefficients:
             return s * kc
         return s[:3] * kc[:3]
 
-    def at(self, rows, N) -> dict:
+    def at(self, rows, N, zero=0.0) -> dict:
         """f11, f22, f23 (and f33) at the contact point and normal forces ``N``; ``rows`` from :meth:`rows`.
 
         Parameters
@@ -109,13 +109,15 @@ class PointCoefficients:
             :meth:`rows` at the contact point.
         N : numpy.ndarray
             Normal forces (2, ...), N.
+        zero : float or numpy.ndarray, optional
+            0.0, or zeros of N's shape (the same numbers, a cheaper NumPy call).
 
         Returns
         -------
         dict
             The creep law's coefficients, N, N m and N m^2.
         """
-        n13 = np.cbrt(np.maximum(N, 0.0))  # a lifted wheel has no ellipse
+        n13 = np.cbrt(np.maximum(N, zero))  # a lifted wheel has no ellipse
         f = rows * (n13 * n13)  # f11, f22 ~ N^(2/3); f23 ~ N; sqrt(f33) ~ N^(2/3)
         out = {"f11": f[0], "f22": f[1], "f23": f[2] * n13}
         if self.spin:

@@ -38,7 +38,8 @@ import numpy as np
 
 from railhunt.errors import RailhuntError
 from railhunt.nonlinear.contactgeometry import Geometry, conical_geometry, table_geometry
-from railhunt.nonlinear.creep import LAWS, polach_creepage
+from railhunt.nonlinear.creep import LAWS
+from railhunt.nonlinear.lawcall import law_call
 from railhunt.nonlinear.pointcoefficients import (
     COEFFICIENT_MODES,
     contact_coefficients,
@@ -198,8 +199,7 @@ class WheelRail:
         if "f33" in law_coefficients and not np.any(law_coefficients["f33"]):
             del law_coefficients["f33"]  # the laws skip a spin stiffness of 0.0
         object.__setattr__(self, "_law_coefficients", law_coefficients)
-        object.__setattr__(self, "_law", LAWS[self.law])
-        object.__setattr__(self, "_options", {**self.law_options, "mu": self.mu})
+        object.__setattr__(self, "_call", law_call(self.law, self.law_options, self.mu))
         object.__setattr__(self, "_constants_by_shape", {})
         object.__setattr__(self, "_perturbed", [None])  # the last perturbations of state_forces, gathered
         self._setup_coefficients()
@@ -238,6 +238,7 @@ class WheelRail:
             "e": full(self.e),
             "zero": full(0.0),
             "coefficients": {k: full(c) for k, c in self._law_coefficients.items()},
+            "law": self._call.constants(shape),
         }
         if int(np.prod(shape)) <= 4096:  # the integrator's and the linearisation's shapes (not a long trajectory's)
             self._constants_by_shape[shape] = const
@@ -287,32 +288,25 @@ class WheelRail:
             e_c, e_o, roll_rate = extra[:2], extra[1:3], extra[3:] * yd
         Q = k["Q"]
         xi_x, xi_y, phi = creepages(k["side"], v, yd, psi, psid, roll_rate, r, c, sn, e_c, k["r0"], k["spin"])
-        opts = self._options
-        if self.law == "polach" and opts.get("friction_ratio", 1.0) != 1.0:
-            opts = {**opts, "speed": float(np.mean(v))}
-        law = self._law
+        call, lc = self._call, k["law"]  # the law with its options bound (railhunt.nonlinear.lawcall)
         N = Q / c  # the first guess: the static load along each normal
         vary = self._vary
         if vary:
             sk = self._point.rows(kc, u.ndim)
-            coefficients = self._point.at(sk, N)
+            coefficients = self._point.at(sk, N, k["zero"])
         else:
             coefficients = k["coefficients"]
         again = vary or self.law != "linear"  # the law depends on N: through the coefficients or the saturation
-        if self.law == "polach":  # its N-independent part once; the balance needs only F_y
-            opts = {**opts, "creepage": polach_creepage(xi_x, xi_y, phi, opts.get("semi_axes"))}
-            first = {**opts, "lateral_only": True}
-        else:
-            first = opts
-        Fx, Fy, Mz = law(xi_x, xi_y, phi, N, **coefficients, **(first if again else opts))
+        prepared = call.prepare(xi_x, xi_y, phi, lc, v)  # (Polach's N-independent part once)
+        Fx, Fy, Mz = call(xi_x, xi_y, phi, N, coefficients, lc, prepared, again)  # again: the balance needs F_y only
         side3 = k["side3"]
         for _ in range(int(self.normal_iterations) if again else 1):
             sF = side3 * Fy.take(_LEFT_AGAIN, axis=0)  # side times F_y of the left, right, left wheel
             N = normal_force(Q, sF[:2], sF[1:], r, g[1:3], c, sn, c3[1:], s3[1:], e_c, e_o)
             if again:  # the law sees the normal forces it is combined with: |F| <= mu N holds
                 if vary:
-                    coefficients = self._point.at(sk, N)
-                Fx, Fy, Mz = law(xi_x, xi_y, phi, N, **coefficients, **opts)
+                    coefficients = self._point.at(sk, N, k["zero"])
+                Fx, Fy, Mz = call(xi_x, xi_y, phi, N, coefficients, lc, prepared, False)
         side_force, yaw_moment = contact_forces(k["side"], N, Fx, Fy, Mz, c, sn, e_c)
         if self.flange == "spring":
             over = np.abs(u) - self.flange_clearance

@@ -1,0 +1,148 @@
+"""The wheel-rail kernel's call of its creep law: the options bound once, the laws' own arithmetic.
+
+:class:`WheelRail <railhunt.nonlinear.wheelrail.WheelRail>` calls its law two or more times per evaluation (the
+normal forces' fixed point). Through the laws' keywords each call merges the options and the coefficients into new
+dicts and converts its operands; :class:`LawCall` binds the options once and calls the laws' array kernels
+(:func:`~railhunt.nonlinear.creep.she_kernel`, :func:`~railhunt.nonlinear.creep.polach_kernel`) positionally, with
+the laws' scalars as arrays of the operands' shape (:func:`~railhunt.nonlinear.creep.law_constants`). The arithmetic
+is the laws' own, operation for operation, so the forces are the same numbers as the keyword call's.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from railhunt.nonlinear.creep import LAWS, kalker_kernel, law_constants, polach_creepage, polach_kernel, she_kernel
+
+__all__ = ["LawCall", "KeywordCall", "law_call"]
+
+#: The options each law's bound call accepts (others go through the law's keywords, which check them).
+_OPTIONS = {
+    "linear": frozenset(),
+    "she": frozenset(),
+    "polach": frozenset({"k_a", "k_s", "semi_axes", "friction_ratio", "friction_decay"}),
+}
+
+
+class LawCall:
+    """A creep law with its options bound, called on the kernel's arrays.
+
+    Parameters
+    ----------
+    law : str
+        ``"linear"``, ``"she"`` or ``"polach"``.
+    options : dict
+        The law's options (for Polach: ``k_a``, ``k_s``, ``semi_axes``, ``friction_ratio``, ``friction_decay``).
+    mu : float
+        Coefficient of friction.
+
+    Attributes
+    ----------
+    law : str
+        The law's name.
+    semi_axes : tuple or None
+        Polach's semi-axes (the spin formula), m.
+    """
+
+    def __init__(self, law: str, options: dict, mu: float):
+        self.law = law
+        self.mu = float(mu)
+        self.semi_axes = options.get("semi_axes") if law == "polach" else None
+        self.k_a = options.get("k_a", 1.0)
+        self.k_s = options.get("k_s", 1.0)
+        self.friction_ratio = options.get("friction_ratio", 1.0)
+        self.friction_decay = options.get("friction_decay", 0.0)
+        self.falling = self.friction_ratio != 1.0 and self.friction_decay != 0.0
+
+    def constants(self, shape) -> dict:
+        """:func:`~railhunt.nonlinear.creep.law_constants` of this law at ``shape``."""
+        return law_constants(shape, self.mu, self.semi_axes)
+
+    def prepare(self, xi_x, xi_y, phi, c, v):
+        """What every call at these creepages shares: Polach's creepage (with the semi-axes) and the speed."""
+        if self.law != "polach":
+            return None
+        creepage = None if self.semi_axes is None else polach_creepage(xi_x, xi_y, phi, self.semi_axes, c)
+        speed = float(np.mean(v)) if self.friction_ratio != 1.0 else None
+        return creepage, speed
+
+    def __call__(self, xi_x, xi_y, phi, N, co, c, prepared, lateral_only):
+        """(Fx, Fy, Mz) at the normal forces N and coefficients ``co`` (f11, f22, f23, f33 by name); with
+        ``lateral_only`` Fx and Mz may be None."""
+        f23, f33 = co.get("f23", 0.0), co.get("f33", 0.0)
+        if self.law == "polach":
+            creepage, speed = prepared
+            mu = self.mu if self.falling else c["mu"]
+            return polach_kernel(
+                xi_x, xi_y, phi, N, co["f11"], co["f22"], f23, f33, mu, self.k_a, self.k_s, creepage,
+                self.friction_ratio, self.friction_decay, speed, lateral_only, c,
+            )  # fmt: skip
+        if self.law == "she":
+            return she_kernel(xi_x, xi_y, phi, N, co["f11"], co["f22"], f23, f33, c, lateral_only)
+        if lateral_only:  # Kalker's F_y alone
+            return None, -(co["f22"] * xi_y + f23 * phi), None
+        return kalker_kernel(xi_x, xi_y, phi, co["f11"], co["f22"], f23, f33)
+
+
+class KeywordCall:
+    """A creep law called by its keywords (options that :class:`LawCall` does not bind), as :class:`LawCall`.
+
+    Parameters
+    ----------
+    law : str
+        The law's name (:data:`~railhunt.nonlinear.creep.LAWS`).
+    options : dict
+        The law's keyword options; ``mu`` is the friction coefficient's.
+    mu : float
+        Coefficient of friction.
+
+    Attributes
+    ----------
+    law : str
+        The law's name.
+    """
+
+    def __init__(self, law: str, options: dict, mu: float):
+        self.law = law
+        self._fn = LAWS[law]
+        self._options = {**options, "mu": float(mu)}
+
+    def constants(self, shape) -> None:
+        """None: the keyword call takes the laws' scalars."""
+        return None
+
+    def prepare(self, xi_x, xi_y, phi, c, v):
+        """The options of every call at these creepages (Polach's creepage and the speed) and of the first."""
+        opts = self._options
+        if self.law != "polach":
+            return opts, opts
+        if opts.get("friction_ratio", 1.0) != 1.0:
+            opts = {**opts, "speed": float(np.mean(v))}
+        opts = {**opts, "creepage": polach_creepage(xi_x, xi_y, phi, opts.get("semi_axes"))}
+        return opts, {**opts, "lateral_only": True}
+
+    def __call__(self, xi_x, xi_y, phi, N, co, c, prepared, lateral_only):
+        """(Fx, Fy, Mz) by the law's keywords (Polach's Fx and Mz None with ``lateral_only``)."""
+        return self._fn(xi_x, xi_y, phi, N, **co, **prepared[1 if lateral_only else 0])
+
+
+def law_call(law: str, options: dict, mu: float) -> LawCall | KeywordCall:
+    """The bound call of ``law`` with ``options``, or its keyword call where an option is not one the bound call
+    takes (the law's keywords then accept or refuse it).
+
+    Parameters
+    ----------
+    law : str
+        The law's name.
+    options : dict
+        The law's options.
+    mu : float
+        Coefficient of friction.
+
+    Returns
+    -------
+    LawCall or KeywordCall
+    """
+    if set(options) - _OPTIONS[law]:
+        return KeywordCall(law, options, mu)
+    return LawCall(law, options, mu)
