@@ -137,3 +137,48 @@ def test_the_subtracting_printer_computes_bit_for_bit_what_the_plain_one_does():
         assert np.array_equal(a, b, equal_nan=True), (plain, short)
         fewer += plain.count("-") > short.count("-") or plain.count("(-") > short.count("(-")
     assert fewer >= 3  # the creepages, the normal force and the yaw moment lose a negation
+
+
+@pytest.mark.parametrize(
+    "law, options",
+    [
+        ("linear", {}),
+        ("she", {}),
+        ("polach", {}),
+        ("polach", {"semi_axes": (6e-3, 4e-3), "k_a": 0.8, "k_s": 0.4}),
+        ("polach", {"semi_axes": (6e-3, 4e-3), "friction_ratio": 0.4, "friction_decay": 0.6}),
+    ],
+)
+def test_the_kernels_bound_law_call_is_the_law_called_by_its_keywords(law, options):
+    """The kernel's bound call of a law (options bound once, the laws' scalars as arrays of the operands' shape)
+    gives the public law's forces, called by its keywords, bit for bit: at saturating creepages, with spin, on
+    a lifted wheel (N = 0, SHE and linear) and with the point coefficients' f33; Fy alone equals the full call's Fy;
+    the keyword path (options the bound call does not take) gives the same."""
+    from railhunt.nonlinear.creep import LAWS
+    from railhunt.nonlinear.lawcall import KeywordCall, LawCall, law_call
+
+    rng = np.random.default_rng(11)
+    shape = (2, 5, 4)
+    xi_x, xi_y = rng.normal(0.0, 3e-3, shape), rng.normal(0.0, 3e-3, shape)
+    phi = rng.normal(0.0, 0.3, shape)
+    N = rng.uniform(2e4, 9e4, shape)
+    if law != "polach":
+        N[0, 0, 0] = 0.0  # a lifted wheel (Polach's law divides by N)
+    co = {"f11": rng.uniform(5e6, 1e7, shape), "f22": rng.uniform(5e6, 1e7, shape), "f23": rng.uniform(1e3, 3e3, shape)}
+    co["f33"] = rng.uniform(1.0, 20.0, shape)
+    v = 30.0
+    call = law_call(law, options, 0.3)
+    assert isinstance(call, LawCall)
+    c = call.constants(shape)
+    prepared = call.prepare(xi_x, xi_y, phi, c, v)
+    kw = {"speed": v} if options.get("friction_ratio", 1.0) != 1.0 else {}
+    expected = LAWS[law](xi_x, xi_y, phi, N, **co, **options, mu=0.3, **kw)
+    got = call(xi_x, xi_y, phi, N, co, c, prepared, False)
+    for a, b in zip(got, expected):
+        assert np.array_equal(a, b, equal_nan=True)
+    assert np.array_equal(call(xi_x, xi_y, phi, N, co, c, prepared, True)[1], expected[1], equal_nan=True)
+    keyword = KeywordCall(law, options, 0.3)  # the kernel's other path (options the bound call does not take)
+    got = keyword(xi_x, xi_y, phi, N, co, None, keyword.prepare(xi_x, xi_y, phi, None, v), False)
+    for a, b in zip(got, expected):
+        assert np.array_equal(a, b, equal_nan=True)
+    assert isinstance(law_call(law, {**options, "unknown_option": 1.0}, 0.3), KeywordCall)

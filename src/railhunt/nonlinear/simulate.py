@@ -131,14 +131,22 @@ def _divergence_bound(model, n: int) -> np.ndarray:
     return np.array([DIVERGENCE_BOUNDS.get(u, np.inf) for u in units] + [np.inf] * (n - len(units)))
 
 
-def _check_diverged(x, bound: np.ndarray, t: float, model, speed: float) -> None:
+def _fast_bound(bound: np.ndarray, size: int) -> np.ndarray:
+    """The fast path's caps of |x| (size,): the bounds of the coordinates, the largest float where a bound is
+    infinite and for the rates; |x| <= cap fails for inf and NaN, so it passes exactly the finite states within the
+    bounds."""
+    cap = np.full(size, np.finfo(float).max)
+    np.minimum(bound, cap[: bound.size], out=cap[: bound.size])
+    return cap
+
+
+def _check_diverged(x, bound: np.ndarray, t: float, model, speed: float, cap: np.ndarray | None = None) -> None:
     """Stop a run whose state is not finite, or beyond :data:`DIVERGENCE_BOUNDS` (checked at every evaluation).
 
-    The fast path (one state, the integrator's): a finite ``x @ x`` means every entry is finite (an entry so large
-    that its square overflows only sends the state to the full check below, which decides), then one comparison with
+    With ``cap`` (:func:`_fast_bound`, one state: the integrator's) one comparison passes the finite states within
     the bounds; a state it does not pass goes to the full check, which raises its errors or passes it.
     """
-    if type(x) is np.ndarray and x.ndim == 1 and math.isfinite(x @ x) and (np.abs(x[: bound.size]) <= bound).all():
+    if cap is not None and (np.abs(x) <= cap).all():
         return
     x = np.asarray(x)
     q = x[: bound.size]
@@ -241,9 +249,10 @@ def integrate(
         return None if flat else track.alignment(s_of(tt) + pos + s0)
 
     bound = _divergence_bound(vehicle.model, n)
+    cap = _fast_bound(bound, size)
 
     def rhs(tt, xx):
-        _check_diverged(xx, bound, tt, vehicle.model, speed)
+        _check_diverged(xx, bound, tt, vehicle.model, speed, cap)
         return vehicle.rhs(xx, eta_of(tt), v_of(tt))
 
     if rtol is None:
