@@ -146,7 +146,7 @@ def _check_diverged(x, bound: np.ndarray, t: float, model, speed: float, cap: np
     With ``cap`` (:func:`_fast_bound`, one state: the integrator's) one comparison passes the finite states within
     the bounds; a state it does not pass goes to the full check, which raises its errors or passes it.
     """
-    if cap is not None and (np.abs(x) <= cap).all():
+    if cap is not None and np.ndim(x) == 1 and (np.abs(x) <= cap).all():
         return
     x = np.asarray(x)
     q = x[: bound.size]
