@@ -14,24 +14,12 @@ small creepages. Inputs broadcast.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from railhunt.errors import RailhuntError
+from railhunt.nonlinear.creepkernel import SCALARS, kalker_kernel, polach_kernel, polach_spin_factor, saturate
 
-__all__ = [
-    "LAWS",
-    "kalker_linear",
-    "shen_hedrick_elkins",
-    "polach",
-    "polach_creepage",
-    "creep_forces",
-    "law_constants",
-    "she_kernel",
-    "kalker_kernel",
-    "polach_kernel",
-]
+__all__ = ["LAWS", "kalker_linear", "shen_hedrick_elkins", "polach", "polach_creepage", "creep_forces"]
 
 
 def kalker_linear(xi_x, xi_y, phi, N=None, *, f11, f22, f23=0.0, f33=0.0, mu=None):
@@ -65,26 +53,6 @@ def kalker_linear(xi_x, xi_y, phi, N=None, *, f11, f22, f23=0.0, f33=0.0, mu=Non
     return np.asarray(Fx), np.asarray(Fy), np.asarray(Mz)
 
 
-def kalker_kernel(xi_x, xi_y, phi, f11, f22, f23, f33):
-    """:func:`kalker_linear`'s forces of arrays, without conversions (the wheel-rail kernel calls it directly).
-
-    Parameters
-    ----------
-    xi_x, xi_y, phi, f11, f22, f23, f33 : numpy.ndarray or float
-        As :func:`kalker_linear` (``f33`` 0.0: no spin stiffness).
-
-    Returns
-    -------
-    Fx, Fy, Mz : numpy.ndarray
-    """
-    Fx = -f11 * xi_x
-    Fy = -(f22 * xi_y + f23 * phi)
-    Mz = f23 * xi_y
-    if not (isinstance(f33, float) and f33 == 0.0):  # (the paper's law has no spin stiffness: skip it)
-        Mz = Mz - f33 * phi
-    return Fx, Fy, Mz
-
-
 def shen_hedrick_elkins(xi_x, xi_y, phi, N, *, f11, f22, f23=0.0, f33=0.0, mu=0.3):
     """Kalker's linear forces saturated to the friction limit by Shen, Hedrick and Elkins.
 
@@ -113,89 +81,7 @@ def shen_hedrick_elkins(xi_x, xi_y, phi, N, *, f11, f22, f23=0.0, f33=0.0, mu=0.
     True
     """
     Fx, Fy, Mz = kalker_linear(xi_x, xi_y, phi, f11=f11, f22=f22, f23=f23, f33=f33)
-    return _saturate(Fx, Fy, Mz, np.asarray(N, dtype=float), mu)
-
-
-#: The scalars of the laws' arithmetic (:func:`law_constants` gives them as arrays of the operands' shape).
-_SCALARS = {
-    "zero": 0.0,
-    "one": 1.0,
-    "three": 3.0,
-    "ninth_of_third": 1.0 / 27.0,
-    "third": 1.0 / 3.0,
-    "inf": np.inf,
-    "quarter_pi": 0.25 * np.pi,
-    "tiny": 1e-300,
-}
-
-
-def law_constants(shape, mu: float, semi_axes=None) -> dict:
-    """The laws' scalars (and ``mu``, Polach's ``a`` and spin factor) as arrays of ``shape``: the same values, so the
-    same results, for the wheel-rail kernel, whose small operands cost NumPy more beside a Python scalar.
-
-    Parameters
-    ----------
-    shape : tuple of int
-        The shape of the kernel's operands.
-    mu : float
-        Coefficient of friction.
-    semi_axes : (float, float), optional
-        Polach's semi-axes of the contact ellipse, m.
-
-    Returns
-    -------
-    dict
-        Arrays of ``shape`` by name.
-    """
-    values = dict(_SCALARS, mu=mu)
-    if semi_axes is not None:
-        a, factor = _polach_spin_factor(semi_axes)
-        values.update(a=a, spin_factor=factor)
-    return {name: np.full(shape, value, dtype=float) for name, value in values.items()}
-
-
-def _polach_spin_factor(semi_axes):
-    """Polach's a and 8 / (3 k_M a) of the semi-axes (a, b)."""
-    a, b = float(semi_axes[0]), float(semi_axes[1])
-    k_m = 1.0 + 6.3 * (1.0 - math.exp(-a / b))
-    return a, 8.0 / (3.0 * k_m * a)
-
-
-def _saturate(Fx, Fy, Mz, N, mu, c=_SCALARS):
-    """SHE's factor: 1 - beta/3 + beta^2/27 below beta = 3, 1/beta beyond; written as p(min(beta, 3)) 3/max(beta, 3)
-    (p(3) = 1/3), which is the same function without a branch. ``c``: :data:`_SCALARS` or :func:`law_constants`."""
-    limit = mu * N
-    beta = np.hypot(Fx, Fy) / np.where(limit > c["zero"], limit, c["inf"])  # a lifted wheel (N <= 0): no saturation
-    three = c["three"]
-    b = np.minimum(beta, three)
-    reduced = (c["one"] + b * (b * c["ninth_of_third"] - c["third"])) * three / np.maximum(beta, three)
-    if Mz is None:  # (only F_y wanted)
-        return None, Fy * reduced, None
-    return Fx * reduced, Fy * reduced, Mz * reduced
-
-
-def she_kernel(xi_x, xi_y, phi, N, f11, f22, f23, f33, c, lateral_only=False):
-    """:func:`shen_hedrick_elkins` of arrays with the constants ``c`` of :func:`law_constants` (the kernel's call).
-
-    Parameters
-    ----------
-    xi_x, xi_y, phi, N, f11, f22, f23, f33 : numpy.ndarray or float
-        As :func:`shen_hedrick_elkins` (``f23``, ``f33`` may be 0.0).
-    c : dict
-        :func:`law_constants` at the operands' shape.
-    lateral_only : bool, optional
-        Compute only ``Fy`` (``Fx`` and ``Mz`` are None), the same numbers.
-
-    Returns
-    -------
-    Fx, Fy, Mz : numpy.ndarray
-    """
-    if not lateral_only:
-        Fx, Fy, Mz = kalker_kernel(xi_x, xi_y, phi, f11, f22, f23, f33)
-        return _saturate(Fx, Fy, Mz, N, c["mu"], c)
-    Fx = -f11 * xi_x  # _kalker's Fx and Fy
-    Fy = -(f22 * xi_y + f23 * phi)
-    return _saturate(Fx, Fy, None, N, c["mu"], c)
+    return saturate(Fx, Fy, Mz, np.asarray(N, dtype=float), mu)
 
 
 def polach_creepage(xi_x, xi_y, phi, semi_axes=None, constants=None):
@@ -212,7 +98,8 @@ def polach_creepage(xi_x, xi_y, phi, semi_axes=None, constants=None):
     semi_axes : (float, float), optional
         Semi-axes a, b of the contact ellipse, m (None: no spin formula, nothing to compute).
     constants : dict, optional
-        :func:`law_constants` at the semi-axes and the operands' shape (the same numbers, cheaper NumPy calls).
+        :func:`~railhunt.nonlinear.creepkernel.law_constants` at the semi-axes and the operands' shape (the same
+        numbers, cheaper NumPy calls).
 
     Returns
     -------
@@ -223,7 +110,7 @@ def polach_creepage(xi_x, xi_y, phi, semi_axes=None, constants=None):
     if semi_axes is None:
         return None
     if constants is None:
-        a, factor = _polach_spin_factor(semi_axes)
+        a, factor = polach_spin_factor(semi_axes)
     else:
         a, factor = constants["a"], constants["spin_factor"]
     sy_c = xi_y + phi * a
@@ -320,96 +207,8 @@ def polach(
         creepage = polach_creepage(xi_x, xi_y, phi, semi_axes)
     return polach_kernel(
         xi_x, xi_y, phi, N, f11, f22, f23, f33, mu, k_a, k_s, creepage, friction_ratio, friction_decay, speed,
-        lateral_only, _SCALARS,
+        lateral_only, SCALARS,
     )  # fmt: skip
-
-
-def polach_kernel(
-    xi_x,
-    xi_y,
-    phi,
-    N,
-    f11,
-    f22,
-    f23,
-    f33,
-    mu,
-    k_a,
-    k_s,
-    creepage,
-    friction_ratio,
-    friction_decay,
-    speed,
-    lateral_only,
-    c,
-):
-    """:func:`polach`'s arithmetic of arrays, its options positional (the wheel-rail kernel's call).
-
-    Parameters
-    ----------
-    xi_x, xi_y, phi, N, f11, f22, f23, f33 : numpy.ndarray or float
-        As :func:`polach`.
-    mu, k_a, k_s, friction_ratio, friction_decay, speed, lateral_only :
-        As :func:`polach` (``mu`` may be an array of the operands' shape).
-    creepage : tuple or None
-        :func:`polach_creepage` at the semi-axes, or None without the spin formula.
-    c : dict
-        The law's scalars, :data:`_SCALARS` or :func:`law_constants` at the operands' shape.
-
-    Returns
-    -------
-    Fx, Fy, Mz : numpy.ndarray
-    """
-    falling = friction_ratio != 1.0 and friction_decay != 0.0
-    spin_formula = creepage is not None
-    gx = f11 * xi_x
-    s_c = None
-    if spin_formula:
-        sy_c, s_c, spin_scale = creepage
-        gy = f22 * xi_y
-    else:
-        num = f23 * phi  # an unloaded wheel (N = 0, so f22 = 0 with the point coefficients) has no spin creepage
-        sy_c = xi_y + np.divide(num, f22, out=np.zeros(np.broadcast(num, f22).shape), where=f22 != 0)
-        gy = f22 * sy_c
-    linear = np.hypot(gx, gy)  # = f s of Polach, f the coefficient along the creepage
-    mu_eff = mu
-    if falling:
-        if s_c is None:
-            s_c = np.hypot(xi_x, sy_c)
-        mu_eff = mu * ((1.0 - friction_ratio) * np.exp(-friction_decay * s_c * float(speed)) + friction_ratio)
-    limit = mu_eff * N
-    # F / (f s) as a function of eps alone, (k_a eps / (1 + (k_a eps)^2) + arctan(k_s eps)) / (2 eps): finite
-    # (its limit (k_a + k_s) / 2) at zero creepage, so no case distinction is needed
-    eps = np.maximum(linear * c["quarter_pi"] / limit, c["tiny"])
-    ke = eps if k_a == 1.0 else k_a * eps
-    scale = (ke / (c["one"] + ke * ke) + np.arctan(eps if k_s == 1.0 else k_s * eps)) / (eps + eps)
-    Fy = scale * gy
-    if spin_formula:
-        Fy = Fy + _polach_spin(spin_scale, phi, limit, f23, c["one"])
-    Fy = -Fy  # -(scale gy + F_spin): the force opposes the creepage
-    if lateral_only:
-        return None, Fy, None
-    Fx = -(scale * gx)
-    Mz = f23 * xi_y
-    if not (isinstance(f33, float) and f33 == 0.0):
-        Mz = Mz - np.asarray(f33) * phi
-    return Fx, Fy, Mz * scale
-
-
-def _polach_spin(spin_scale, phi, limit, f23, one=1.0):
-    """Polach's (1999, eq. 12-16) additional lateral force from spin, with the sign reversed, written with
-    f23 = G (ab)^(3/2) c23 and ``spin_scale = s_c 8 / (3 k_M a)`` (:func:`polach_creepage`).
-
-    Polach's ``F_yS = -(9/16) a mu N k_M [eps_M (-d^3/3 + d^2/2 - 1/6) + sqrt((1 - d^2)^3)/3] phi / s_c``,
-    ``d = (eps_M^2 - 1)/(eps_M^2 + 1)``, ``eps_M = 8 f23 s_c / (3 k_M a mu N)``, ``k_M = 1 + 6.3 (1 - exp(-a/b))``,
-    simplifies exactly: with ``w = 1/(1 + eps_M^2)``, ``d = 1 - 2w`` and ``1 - d^2 = 4 eps_M^2 w^2``, the bracket
-    is ``eps_M (2/3) w^2``, so that ``F_yS = -f23 phi / (1 + eps_M^2)^2``: Kalker's linear spin force, reduced as
-    the creepage saturates the contact (no division by s_c; a test checks it against Polach's form). Returns
-    ``-F_yS``.
-    """
-    e = spin_scale * f23 / limit
-    P = one + e * e
-    return (f23 * phi) / (P * P)
 
 
 #: The creep laws by name (the CLI's ``--creep``).

@@ -2,17 +2,17 @@
 
 :class:`WheelRail <railhunt.nonlinear.wheelrail.WheelRail>` calls its law two or more times per evaluation (the
 normal forces' fixed point). Through the laws' keywords each call merges the options and the coefficients into new
-dicts and converts its operands; :class:`LawCall` binds the options once and calls the laws' array kernels
-(:func:`~railhunt.nonlinear.creep.she_kernel`, :func:`~railhunt.nonlinear.creep.polach_kernel`) positionally, with
-the laws' scalars as arrays of the operands' shape (:func:`~railhunt.nonlinear.creep.law_constants`). The arithmetic
-is the laws' own, operation for operation, so the forces are the same numbers as the keyword call's.
+dicts and converts its operands; :class:`LawCall` binds the options once and calls the laws' array arithmetic
+(:mod:`railhunt.nonlinear.creepkernel`) positionally, with the laws' scalars as arrays of the operands' shape. The
+arithmetic is the laws' own, operation for operation, so the forces are the same numbers as the keyword call's.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from railhunt.nonlinear.creep import LAWS, kalker_kernel, law_constants, polach_creepage, polach_kernel, she_kernel
+from railhunt.nonlinear.creep import LAWS, polach_creepage
+from railhunt.nonlinear.creepkernel import kalker_kernel, law_constants, polach_kernel, she_kernel
 
 __all__ = ["LawCall", "KeywordCall", "law_call"]
 
@@ -55,7 +55,7 @@ class LawCall:
         self.falling = self.friction_ratio != 1.0 and self.friction_decay != 0.0
 
     def constants(self, shape) -> dict:
-        """:func:`~railhunt.nonlinear.creep.law_constants` of this law at ``shape``."""
+        """:func:`~railhunt.nonlinear.creepkernel.law_constants` of this law at ``shape``."""
         return law_constants(shape, self.mu, self.semi_axes)
 
     def prepare(self, xi_x, xi_y, phi, c, v):
