@@ -174,7 +174,7 @@ def polach_kernel(
     mu, k_a, k_s, friction_ratio, friction_decay, speed, lateral_only :
         As :func:`~railhunt.nonlinear.creep.polach` (``mu`` may be an array of the operands' shape).
     creepage : tuple or None
-        :func:`polach_creepage` at the semi-axes, or None without the spin formula.
+        :func:`~railhunt.nonlinear.creep.polach_creepage` at the semi-axes, or None without the spin formula.
     c : dict
         The law's scalars, :data:`SCALARS` or :func:`law_constants` at the operands' shape.
 
@@ -220,7 +220,7 @@ def polach_kernel(
 
 def _polach_spin(spin_scale, phi, limit, f23, one=1.0):
     """Polach's (1999, eq. 12-16) additional lateral force from spin, with the sign reversed, written with
-    f23 = G (ab)^(3/2) c23 and ``spin_scale = s_c 8 / (3 k_M a)`` (:func:`polach_creepage`).
+    f23 = G (ab)^(3/2) c23 and ``spin_scale = s_c 8 / (3 k_M a)`` (:func:`~railhunt.nonlinear.creep.polach_creepage`).
 
     Polach's ``F_yS = -(9/16) a mu N k_M [eps_M (-d^3/3 + d^2/2 - 1/6) + sqrt((1 - d^2)^3)/3] phi / s_c``,
     ``d = (eps_M^2 - 1)/(eps_M^2 + 1)``, ``eps_M = 8 f23 s_c / (3 k_M a mu N)``, ``k_M = 1 + 6.3 (1 - exp(-a/b))``,
