@@ -105,7 +105,7 @@ def polach_creepage(xi_x, xi_y, phi, semi_axes=None, constants=None):
     -------
     tuple or None
         ``(sy_c, s_c, s_c 8 / (3 k_M a))`` (the last the spin formula's eps_M times mu N / f23, see
-        :func:`_polach_spin`), or None without the semi-axes.
+        the spin force in :func:`~railhunt.nonlinear.creepkernel.polach_kernel`), or None without the semi-axes.
     """
     if semi_axes is None:
         return None
