@@ -16,13 +16,15 @@ import numpy as np
 __all__ = ["SCALARS", "law_constants", "kalker_kernel", "saturate", "she_kernel", "polach_spin_factor", "polach_kernel"]
 
 
-def kalker_kernel(xi_x, xi_y, phi, f11, f22, f23, f33):
+def kalker_kernel(xi_x, xi_y, phi, f11, f22, f23, f33, lateral_only=False):
     """Kalker's linear forces of arrays, without conversions (:func:`~railhunt.nonlinear.creep.kalker_linear`'s).
 
     Parameters
     ----------
     xi_x, xi_y, phi, f11, f22, f23, f33 : numpy.ndarray or float
         As :func:`~railhunt.nonlinear.creep.kalker_linear` (``f33`` 0.0: no spin stiffness).
+    lateral_only : bool, optional
+        Fx and Fy only (``Mz`` None).
 
     Returns
     -------
@@ -30,6 +32,8 @@ def kalker_kernel(xi_x, xi_y, phi, f11, f22, f23, f33):
     """
     Fx = -f11 * xi_x
     Fy = -(f22 * xi_y + f23 * phi)
+    if lateral_only:
+        return Fx, Fy, None
     Mz = f23 * xi_y
     if not (isinstance(f33, float) and f33 == 0.0):  # (the paper's law has no spin stiffness: skip it)
         Mz = Mz - f33 * phi
@@ -141,8 +145,7 @@ def she_kernel(xi_x, xi_y, phi, N, f11, f22, f23, f33, c, lateral_only=False):
     if not lateral_only:
         Fx, Fy, Mz = kalker_kernel(xi_x, xi_y, phi, f11, f22, f23, f33)
         return saturate(Fx, Fy, Mz, N, c["mu"], c)
-    Fx = -f11 * xi_x  # _kalker's Fx and Fy
-    Fy = -(f22 * xi_y + f23 * phi)
+    Fx, Fy, _ = kalker_kernel(xi_x, xi_y, phi, f11, f22, f23, f33, True)
     return saturate(Fx, Fy, None, N, c["mu"], c)
 
 

@@ -79,9 +79,7 @@ class LawCall:
             )  # fmt: skip
         if self.law == "she":
             return she_kernel(xi_x, xi_y, phi, N, co["f11"], co["f22"], f23, f33, c, lateral_only)
-        if lateral_only:  # Kalker's F_y alone
-            return None, -(co["f22"] * xi_y + f23 * phi), None
-        return kalker_kernel(xi_x, xi_y, phi, co["f11"], co["f22"], f23, f33)
+        return kalker_kernel(xi_x, xi_y, phi, co["f11"], co["f22"], f23, f33, lateral_only)
 
 
 class KeywordCall:
