@@ -14,11 +14,10 @@ small creepages. Inputs broadcast.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from railhunt.errors import RailhuntError
+from railhunt.nonlinear.creepkernel import SCALARS, kalker_kernel, polach_kernel, polach_spin_factor, saturate
 
 __all__ = ["LAWS", "kalker_linear", "shen_hedrick_elkins", "polach", "polach_creepage", "creep_forces"]
 
@@ -50,11 +49,7 @@ def kalker_linear(xi_x, xi_y, phi, N=None, *, f11, f22, f23=0.0, f33=0.0, mu=Non
     array(-10000.)
     """
     xi_x, xi_y, phi = np.asarray(xi_x, dtype=float), np.asarray(xi_y, dtype=float), np.asarray(phi, dtype=float)
-    Fx = -f11 * xi_x
-    Fy = -(f22 * xi_y + f23 * phi)
-    Mz = f23 * xi_y
-    if not (isinstance(f33, float) and f33 == 0.0):  # (the paper's law has no spin stiffness: skip it)
-        Mz = Mz - f33 * phi
+    Fx, Fy, Mz = kalker_kernel(xi_x, xi_y, phi, f11, f22, f23, f33)
     return np.asarray(Fx), np.asarray(Fy), np.asarray(Mz)
 
 
@@ -86,20 +81,10 @@ def shen_hedrick_elkins(xi_x, xi_y, phi, N, *, f11, f22, f23=0.0, f33=0.0, mu=0.
     True
     """
     Fx, Fy, Mz = kalker_linear(xi_x, xi_y, phi, f11=f11, f22=f22, f23=f23, f33=f33)
-    return _saturate(Fx, Fy, Mz, np.asarray(N, dtype=float), mu)
+    return saturate(Fx, Fy, Mz, np.asarray(N, dtype=float), mu)
 
 
-def _saturate(Fx, Fy, Mz, N, mu):
-    """SHE's factor: 1 - beta/3 + beta^2/27 below beta = 3, 1/beta beyond; written as p(min(beta, 3)) 3/max(beta, 3)
-    (p(3) = 1/3), which is the same function without a branch."""
-    limit = mu * N
-    beta = np.hypot(Fx, Fy) / np.where(limit > 0, limit, np.inf)  # a lifted wheel (N <= 0): no saturation
-    b = np.minimum(beta, 3.0)
-    reduced = (1.0 + b * (b * (1.0 / 27.0) - 1.0 / 3.0)) * 3.0 / np.maximum(beta, 3.0)
-    return Fx * reduced, Fy * reduced, Mz * reduced
-
-
-def polach_creepage(xi_x, xi_y, phi, semi_axes=None):
+def polach_creepage(xi_x, xi_y, phi, semi_axes=None, constants=None):
     """The parts of Polach's law that do not depend on the normal force: its lateral and total creepage.
 
     With the semi-axes (Polach's spin formula) the lateral creepage is the spin-corrected ``xi_y + a phi``
@@ -112,21 +97,26 @@ def polach_creepage(xi_x, xi_y, phi, semi_axes=None):
         As :func:`kalker_linear`.
     semi_axes : (float, float), optional
         Semi-axes a, b of the contact ellipse, m (None: no spin formula, nothing to compute).
+    constants : dict, optional
+        :func:`~railhunt.nonlinear.creepkernel.law_constants` at the semi-axes and the operands' shape (the same
+        numbers, cheaper NumPy calls).
 
     Returns
     -------
     tuple or None
         ``(sy_c, s_c, s_c 8 / (3 k_M a))`` (the last the spin formula's eps_M times mu N / f23, see
-        :func:`_polach_spin`), or None without the semi-axes.
+        the spin force in :func:`~railhunt.nonlinear.creepkernel.polach_kernel`), or None without the semi-axes.
     """
     if semi_axes is None:
         return None
-    a, b = float(semi_axes[0]), float(semi_axes[1])
+    if constants is None:
+        a, factor = polach_spin_factor(semi_axes)
+    else:
+        a, factor = constants["a"], constants["spin_factor"]
     sy_c = xi_y + phi * a
     sy_c = np.where(np.abs(sy_c) <= np.abs(xi_y), sy_c, xi_y)
     s_c = np.hypot(xi_x, sy_c)
-    k_m = 1.0 + 6.3 * (1.0 - math.exp(-a / b))
-    return sy_c, s_c, s_c * (8.0 / (3.0 * k_m * a))
+    return sy_c, s_c, s_c * factor
 
 
 def polach(
@@ -211,55 +201,14 @@ def polach(
     falling = friction_ratio != 1.0 and friction_decay != 0.0
     if falling and speed is None:
         raise RailhuntError("polach: falling friction needs the running speed (speed=...)")
-    spin_formula = semi_axes is not None
-    gx = f11 * xi_x
-    s_c = None
-    if spin_formula:
-        sy_c, s_c, spin_scale = polach_creepage(xi_x, xi_y, phi, semi_axes) if creepage is None else creepage
-        gy = f22 * xi_y
-    else:
-        num = f23 * phi  # an unloaded wheel (N = 0, so f22 = 0 with the point coefficients) has no spin creepage
-        sy_c = xi_y + np.divide(num, f22, out=np.zeros(np.broadcast(num, f22).shape), where=f22 != 0)
-        gy = f22 * sy_c
-    linear = np.hypot(gx, gy)  # = f s of Polach, f the coefficient along the creepage
-    mu_eff = mu
-    if falling:
-        if s_c is None:
-            s_c = np.hypot(xi_x, sy_c)
-        mu_eff = mu * ((1.0 - friction_ratio) * np.exp(-friction_decay * s_c * float(speed)) + friction_ratio)
-    limit = mu_eff * N
-    # F / (f s) as a function of eps alone, (k_a eps / (1 + (k_a eps)^2) + arctan(k_s eps)) / (2 eps): finite
-    # (its limit (k_a + k_s) / 2) at zero creepage, so no case distinction is needed
-    eps = np.maximum(linear * (0.25 * np.pi) / limit, 1e-300)
-    ke = eps if k_a == 1.0 else k_a * eps
-    scale = (ke / (1.0 + ke * ke) + np.arctan(eps if k_s == 1.0 else k_s * eps)) / (eps + eps)
-    Fy = scale * gy
-    if spin_formula:
-        Fy = Fy + _polach_spin(spin_scale, phi, limit, f23)
-    Fy = -Fy  # -(scale gy + F_spin): the force opposes the creepage
-    if lateral_only:
-        return None, Fy, None
-    Fx = -(scale * gx)
-    Mz = f23 * xi_y
-    if not (isinstance(f33, float) and f33 == 0.0):
-        Mz = Mz - np.asarray(f33) * phi
-    return Fx, Fy, Mz * scale
-
-
-def _polach_spin(spin_scale, phi, limit, f23):
-    """Polach's (1999, eq. 12-16) additional lateral force from spin, with the sign reversed, written with
-    f23 = G (ab)^(3/2) c23 and ``spin_scale = s_c 8 / (3 k_M a)`` (:func:`polach_creepage`).
-
-    Polach's ``F_yS = -(9/16) a mu N k_M [eps_M (-d^3/3 + d^2/2 - 1/6) + sqrt((1 - d^2)^3)/3] phi / s_c``,
-    ``d = (eps_M^2 - 1)/(eps_M^2 + 1)``, ``eps_M = 8 f23 s_c / (3 k_M a mu N)``, ``k_M = 1 + 6.3 (1 - exp(-a/b))``,
-    simplifies exactly: with ``w = 1/(1 + eps_M^2)``, ``d = 1 - 2w`` and ``1 - d^2 = 4 eps_M^2 w^2``, the bracket
-    is ``eps_M (2/3) w^2``, so that ``F_yS = -f23 phi / (1 + eps_M^2)^2``: Kalker's linear spin force, reduced as
-    the creepage saturates the contact (no division by s_c; a test checks it against Polach's form). Returns
-    ``-F_yS``.
-    """
-    e = spin_scale * f23 / limit
-    P = 1.0 + e * e
-    return (f23 * phi) / (P * P)
+    if semi_axes is None:
+        creepage = None  # (no spin formula without the semi-axes)
+    elif creepage is None:
+        creepage = polach_creepage(xi_x, xi_y, phi, semi_axes)
+    return polach_kernel(
+        xi_x, xi_y, phi, N, f11, f22, f23, f33, mu, k_a, k_s, creepage, friction_ratio, friction_decay, speed,
+        lateral_only, SCALARS,
+    )  # fmt: skip
 
 
 #: The creep laws by name (the CLI's ``--creep``).
