@@ -12,12 +12,12 @@ import pytest
 import railhunt.nonlinear.hunting as hunting
 
 
-def _fake(monkeypatch, k):
+def _fake(monkeypatch, k, base=24.0):
     runs = []
 
     def settle(vehicle, v, x0, **options):
         runs.append((v, float(x0[0])))
-        kept = v >= 24.0 + k * (float(x0[0]) - 24.0)
+        kept = v >= base + k * (float(x0[0]) - base)
         return kept, [1e-3 if kept else 1e-5], np.array([v])
 
     monkeypatch.setattr(hunting, "settle", settle)
@@ -42,3 +42,20 @@ def test_no_second_look_where_the_bisection_ended_on_a_loss_from_the_lowest_stat
     w = hunting.walk(None, 10.0, 40.0, 2.5, refine=4)
     assert w.lowest == pytest.approx(24.0625) and w.lost == pytest.approx(23.90625)
     assert len(runs) == 8 + 4  # 40 down to 22.5 (lost), four bisections: the last one lost from 24.0625's state
+
+
+def test_a_hunting_kept_down_to_vmin_from_lower_states_has_no_loss(monkeypatch):
+    """Entered from ever lower states the fake hunting persists below vmin: the walk stops there, lost None."""
+    runs = _fake(monkeypatch, 0.5)
+    w = hunting.walk(None, 24.5, 40.0, 2.5, refine=4)
+    assert w.lost is None and w.lowest == pytest.approx(24.53125)
+    assert min(v for v, _ in runs) >= 24.5 - 2.5 / 16
+
+
+def test_a_last_loss_below_vmin_is_still_reported(monkeypatch):
+    """The coarse step below vmin loses the hunting (22.5 m/s, vmin 23); every bisection speed keeps it, and 22.5 m/s
+    entered again from the lowest one's state loses it too: that loss is the walk's, below vmin or not."""
+    runs = _fake(monkeypatch, 0.0, base=22.6)
+    w = hunting.walk(None, 23.0, 40.0, 2.5, refine=4)
+    assert w.lowest == pytest.approx(22.65625) and w.lost == pytest.approx(22.5)
+    assert runs[-1] == (pytest.approx(22.5), pytest.approx(22.65625))

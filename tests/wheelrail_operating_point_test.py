@@ -99,3 +99,13 @@ def test_the_hopf_point_on_s1002_follows_the_laws_tangent_at_the_centred_contact
     paragraph = _guide_paragraph()
     for v in speeds.values():
         assert f"{v:.3f} m/s" in paragraph, (speeds, paragraph)
+
+
+def test_polach_on_a_table_without_a_centred_ellipse_takes_the_spin_as_creepage():
+    """A conical table (knife-edge rails: no rail curvature, so no Hertz ellipse) gets no default semi-axes."""
+    from railhunt.contact.table import conical
+
+    model = railhunt.load_model("coach17")
+    params = model.parameters()
+    veh = vehicle(model, params, contact=conical(0.15, 0.46, 0.75), creep="polach", flange="geometry")
+    assert "semi_axes" not in veh.wheelrail.law_options

@@ -156,7 +156,8 @@ def settle(
         Apply the fall test (:func:`falls`) as well as the floor: for a periodic hunting cycle, whose
         slow decay below its fold would otherwise pass for hunting. A quasi-periodic motion's amplitude
         drifts for many windows as it adapts to a lower speed, which the fall test reads as a loss
-        (coach17, S1002/60E1, Polach: lost at 33.75 m/s, where 60 s runs keep it down to 24.5 m/s), so
+        (coach17, S1002/60E1, Polach with the spin as creepage: lost at 33.75 m/s, where 60 s runs keep it down
+        to 24.5 m/s), so
         for it only the floor counts (``ghost=False``).
 
     Returns
@@ -201,7 +202,8 @@ def walk(
     Each speed is entered from the last state of the lowest speed kept so far. Where the bisection's
     last loss was entered from the state of a higher speed than the lowest one kept, that speed is run
     again from the lowest one's state; while it is kept there, the walk goes on down in steps of the
-    resolution ``step / 2**refine``, each from the state just above, until a speed is lost.
+    resolution ``step / 2**refine``, each from the state just above, until a speed is lost (or ``vmin`` is
+    passed: ``lost`` None). Each of those runs may take ``duration``; on coach17 it took one to four.
 
     Parameters
     ----------
@@ -249,16 +251,19 @@ def walk(
                     lo, lost_from = mid, last[0]
             # the loss must hold from the lowest speed's own state: one entered from a higher speed's state
             # may have been lost where the hunting, entered from lower, persists (S1002/60E1, Polach: lost at
-            # 24.375 m/s from 24.688 m/s, while 60 s at 24.29 m/s from 24.531 m/s keep it)
+            # 24.375 m/s from 25 m/s, while 60 s at 24.29 m/s from 24.531 m/s keep it)
             resolution = step / 2**refine
-            while lost_from != last[0] and lo >= vmin - 1e-9:
-                ok, amps, x_lo = run(lo, last[1])
+            lost = lo
+            while lost_from != last[0]:
+                ok, amps, x_lo = run(lost, last[1])
                 if not ok:
                     break
-                points.append(CyclePoint(lo, amps[-1], None, True, "hunting", (), True))
-                last = (lo, x_lo)
-                lo, lost_from = lo - resolution, None  # the next speed down, from this state
-            lost = lo if lo >= vmin - 1e-9 else None
+                points.append(CyclePoint(lost, amps[-1], None, True, "hunting", (), True))
+                last = (lost, x_lo)
+                lost, lost_from = lost - resolution, None  # the next speed down, from this state
+                if lost < vmin - 1e-9:  # kept down to vmin
+                    lost = None
+                    break
             break
         points.append(CyclePoint(float(v), amps[-1], None, True, "hunting", (), True))
         last = (float(v), x_new)

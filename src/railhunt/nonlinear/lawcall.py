@@ -141,6 +141,6 @@ def law_call(law: str, options: dict, mu: float) -> LawCall | KeywordCall:
     -------
     LawCall or KeywordCall
     """
-    if set(options) - _OPTIONS[law]:
+    if law not in _OPTIONS or set(options) - _OPTIONS[law]:
         return KeywordCall(law, options, mu)
     return LawCall(law, options, mu)

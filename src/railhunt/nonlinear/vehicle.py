@@ -498,14 +498,21 @@ class Vehicle:
 
 
 def _polach_semi_axes(creep, contact, cp, law_options):
-    """``law_options`` with Polach's ``semi_axes`` from the centred Hertz ellipse of a profile table, unless given."""
+    """``law_options`` with Polach's ``semi_axes`` from the centred Hertz ellipse of a profile table, unless given.
+
+    Only where the table gives finite profile curvatures with a Hertz ellipse at the centre (a conical table's
+    NaN curvatures, or a conformal centred contact, have none: the spin is then lateral creepage)."""
     options = dict(law_options or {})
     if creep != "polach" or "semi_axes" in options or not hasattr(contact, "curvature_wheel_left"):
         return options
     from railhunt.contact.linear import centred_contact
 
-    hz, _ = centred_contact(contact, float(cp["wheel_load"][0]))
-    options["semi_axes"] = (hz.a, hz.b)
+    try:
+        hz, _ = centred_contact(contact, float(cp["wheel_load"][0]))
+    except RailhuntError:  # no Hertz ellipse at the centre (conformal, or no curvatures)
+        return options
+    if np.isfinite(hz.a) and np.isfinite(hz.b) and hz.a > 0 and hz.b > 0:
+        options["semi_axes"] = (hz.a, hz.b)
     return options
 
 
@@ -561,9 +568,10 @@ def vehicle(
         Extra arguments of the creep law (Polach's ``k_a``, ``k_s``, ``semi_axes``, ...). With Polach's law on a
         profile pair's table (one that gives the profiles' curvatures) ``semi_axes`` defaults to the Hertz
         ellipse of the centred contact under the leading wheelset's load
-        (:func:`railhunt.contact.linear.centred_contact`), so that the spin enters by Polach's spin formula,
-        which linearises to Kalker's; ``semi_axes=None`` takes the spin as lateral creepage inside the
-        saturation instead.
+        (:func:`railhunt.contact.linear.centred_contact`; where the centre has none, a conical table's or a
+        conformal contact, no default), so that the spin enters by Polach's spin formula, which linearises to
+        Kalker's with k_a = k_s = 1; ``semi_axes=None`` takes the spin as lateral creepage inside the saturation
+        instead.
     coefficients : dict or "contact", optional
         Kalker's ``f11``, ``f22``, ``f23``, ``f33`` per wheel at the centred position instead of the model's
         (e.g. from the Hertz ellipse of the contact, :func:`railhunt.contact.linear.centred_contact`), or
