@@ -9,8 +9,8 @@ depends on the state it enters that speed with, so the walk ends only where the 
 below its lowest loses the hunting entered from the lowest speed's own state (a bisection's loss entered
 from a higher speed's state is tried again from there, and the walk goes on down while it is kept).
 Unlike the settling of :func:`~railhunt.nonlinear.limitcycle.limit_cycle` (two windows within 2 %, or
-three falling windows whose Aitken extrapolation is near zero), a wandering amplitude never counts as a decay here: the
-motion is lost only when a window's amplitude falls below ``floor`` within a 60 s constant-speed run
+three falling windows whose Aitken extrapolation is near zero), a wandering amplitude never counts as a
+decay here: the motion is lost only when a window's amplitude falls below ``floor`` within a 60 s constant-speed run
 (:func:`settle`).
 
 Each hunting speed is cut by a Poincare section (:func:`~railhunt.nonlinear.limitcycle.poincare_section`)
@@ -156,9 +156,8 @@ def settle(
         Apply the fall test (:func:`falls`) as well as the floor: for a periodic hunting cycle, whose
         slow decay below its fold would otherwise pass for hunting. A quasi-periodic motion's amplitude
         drifts for many windows as it adapts to a lower speed, which the fall test reads as a loss
-        (coach17, S1002/60E1, Polach with the spin as creepage: lost at 33.75 m/s, where 60 s runs keep it down
-        to 24.5 m/s), so
-        for it only the floor counts (``ghost=False``).
+        (coach17, S1002/60E1, Polach with the spin as creepage: lost at 33.75 m/s, where 60 s runs keep it
+        down to 24.5 m/s), so for it only the floor counts (``ghost=False``).
 
     Returns
     -------
