@@ -173,19 +173,15 @@ def bench_contact(t_eig) -> None:
 
 
 def _s1002_polach(model, params):
-    """coach17's vehicle on S1002/60E1, Polach's law, the flange in the geometry; and the table's time, s."""
+    """coach17's vehicle on S1002/60E1, Polach's law (its spin with the centred Hertz ellipse's semi-axes, the
+    default on a profile table), the flange in the geometry; and the table's time, s."""
     from railhunt.contact.geometry import contact_table
-    from railhunt.contact.linear import centred_contact
     from railhunt.nonlinear.vehicle import vehicle
 
     t0 = time.perf_counter()
     table = contact_table("S1002", "60E1", inclination=1 / 40)
     t_table = time.perf_counter() - t0
-    hz, _ = centred_contact(table, params["Q"])
-    veh = vehicle(
-        model, params, contact=table, creep="polach", flange="geometry", law_options={"semi_axes": (hz.a, hz.b)}
-    )
-    return veh, t_table
+    return vehicle(model, params, contact=table, creep="polach", flange="geometry"), t_table
 
 
 def bench_vehicle(model, params, t_eig, veh) -> None:

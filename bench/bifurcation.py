@@ -43,12 +43,18 @@ def run(contact: str, law: str, method: str, rate: float, extra: list[str]) -> d
             cmd += ["--rate", str(rate)]
         cmd += [*named, "--creep", law, "--json", *extra]
         env = {**os.environ, **ONE_THREAD}
-        t0 = time.perf_counter()
-        p = subprocess.run(cmd, capture_output=True, text=True, env=env)
-        dt = time.perf_counter() - t0
-    if p.returncode:
-        return {"contact": contact, "law": law, "method": method, "seconds": dt, "error": p.stderr.strip()[-300:]}
-    d = json.loads(p.stdout)
+        with open(f"{out}/stdout.json", "w+") as stdout:
+            t0 = time.perf_counter()
+            p = subprocess.Popen(cmd, stdout=stdout, stderr=subprocess.PIPE, text=True, env=env)
+            lines = [(time.perf_counter() - t0, line.rstrip("\n")) for line in p.stderr]  # as they arrive
+            code = p.wait()
+            dt = time.perf_counter() - t0
+            stdout.seek(0)
+            text = stdout.read()
+    if code:
+        error = "\n".join(line for _, line in lines).strip()[-300:]
+        return {"contact": contact, "law": law, "method": method, "seconds": dt, "error": error}
+    d = json.loads(text)
     found = sorted({b["branch"] for b in d.get("branches", []) if b["branch"] != "centred"})
     return {
         "contact": contact,
@@ -66,6 +72,42 @@ def run(contact: str, law: str, method: str, rate: float, extra: list[str]) -> d
         "small_cycle_amplitude": d.get("small_cycle_amplitude"),
         "branches": found,
         "note": d.get("settings", {}).get("note"),
+        "phases": phases(method, lines, dt),
+    }
+
+
+def phases(method: str, lines: list[tuple[float, str]], total: float) -> dict:
+    """Where a run's time went, from the times (s from the start) at which its progress lines arrived on stderr.
+
+    Each line ends a piece of work: a point of a branch (``path: ... branch``), a constant-speed run of the
+    hunting walk (``hunting walk:``), a coarse speed of the stepped continuation (``continuation: speed k``).
+    For the path following: ``start`` (the Hopf point, the motion simulated at ``--vmax`` and the branch from the
+    Hopf point, up to the walk's first run), ``walk_coarse`` (its steps down to the first loss, ``walk_coarse_runs``
+    runs), ``walk_loss`` (the bisection and the last loss tried again, ``walk_loss_runs`` runs) and ``end`` (the
+    section at the lowest speed, the branch started there, the output). For the stepped continuation:
+    ``coarse`` (``coarse_runs`` speeds) and ``loss`` (the holds and the bisection). Seconds; None where there is
+    no such piece.
+    """
+    if method == "continuation":
+        coarse = [t for t, line in lines if "continuation: speed" in line]
+        end = coarse[-1] if coarse else 0.0
+        return {"coarse": round(end, 1), "coarse_runs": len(coarse), "loss": round(total - end, 1)}
+    if method != "path":
+        return {}
+    walk = [(k, t, line) for k, (t, line) in enumerate(lines) if "hunting walk:" in line]
+    if not walk:
+        return {"start": round(total, 1), "walk_coarse": None, "walk_loss": None, "end": None}
+    first = walk[0][0]
+    start = max((t for t, line in lines[:first] if "path:" in line), default=0.0)
+    lost = next((i for i, (_, _, line) in enumerate(walk) if ", lost," in line), len(walk) - 1)
+    coarse_end, last = walk[lost][1], walk[-1][1]
+    return {
+        "start": round(start, 1),
+        "walk_coarse": round(coarse_end - start, 1),
+        "walk_coarse_runs": lost + 1,
+        "walk_loss": round(last - coarse_end, 1),
+        "walk_loss_runs": len(walk) - lost - 1,
+        "end": round(total - last, 1),
     }
 
 
@@ -105,6 +147,17 @@ def bench_rows(t_eig: float, contact: str = "S1002/60E1", law: str = "she") -> l
         print(f"  path / continuation: {path['seconds'] / cont['seconds']:.2f} of the time")
         if path.get("note"):
             print(f"  path's note: {path['note'].split('; ')[0]}")
+        a, b = path["phases"], cont["phases"]
+        if a.get("walk_coarse") is not None:
+            print(
+                f"  path's time: start {a['start']:.1f} s (Hopf point, motion at --vmax, branch from the Hopf point), "
+                f"walk {a['walk_coarse']:.1f} s down to its first loss ({a['walk_coarse_runs']} runs) and "
+                f"{a['walk_loss']:.1f} s at its loss ({a['walk_loss_runs']} runs), end {a['end']:.1f} s"
+            )
+        print(
+            f"  continuation's time: {b['coarse']:.1f} s down to its first loss ({b['coarse_runs']} speeds), "
+            f"{b['loss']:.1f} s at its loss (holds and bisection)"
+        )
     return rows
 
 
