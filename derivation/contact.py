@@ -263,7 +263,7 @@ def add_contact_law(
     roles["angle_slope"] = wheelrail.angle_slope(
         roles["wheel_load"], roles["f23"], roles["rolling_radius"], roles["lateral_stiffness"]
     )
-    if sp.simplify(roles["wheel_load"] - roles["f23"] / roles["rolling_radius"]) == 0:
+    if sp.cancel(roles["wheel_load"] - roles["f23"] / roles["rolling_radius"]) == 0:
         raise ModelError(f"wheelset {name!r}: Q = f23 / r0 leaves the contact angle of its conical geometry undefined")
     wheelrail.check_linearisation(model, name, y, psi, eta, forces, roles)
     if spin_inertia is not None:

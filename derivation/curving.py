@@ -100,7 +100,7 @@ def body_positions(model) -> dict[str, sp.Expr]:
         # a body no element ties to (free parameter of the solution) is put at the centre
         free = {s: 0 for v in values.values() for s in v.free_symbols if s in set(unknown.values())}
         for b, s in unknown.items():
-            x[b] = sp.simplify(values[s].xreplace(free))
+            x[b] = sp.cancel(values[s].xreplace(free))
     else:
         for b in unknown:
             x[b] = sp.Integer(0)

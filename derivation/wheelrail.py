@@ -155,7 +155,7 @@ class Formulation:
             back[own["Fy"]] = side * self.wheels[tag][1]["Fy"]
             back[other["Fy"]] = -side * self.wheels[mate][1]["Fy"]
             target = self.normal[0 if side == 1 else 1]
-            if sp.simplify(expr.subs(back, simultaneous=True) - target) != 0:
+            if sp.cancel(expr.subs(back, simultaneous=True) - target) != 0:
                 raise ModelError(f"the normal force of one wheel is not the {tag} wheel's (mirror symmetry)")
         return expr
 
