@@ -195,6 +195,18 @@ def bench_vehicle(model, params, t_eig, veh) -> None:
     t_jac = median_time(lambda: veh.linearise(x, eta, v), number=200, repeat=5)
     print(f"  one right-hand side (Polach, flange geometry)     {t_rhs * 1e6:8.1f} us  {t_rhs / t_eig:9.2f} x eig")
     print(f"  one linearisation (x', Jacobian; one evaluation)  {t_jac * 1e6:8.1f} us  {t_jac / t_eig:9.2f} x eig")
+    from kernel import kernel_parts
+
+    parts = kernel_parts(veh, x, v, lambda fn: median_time(fn, number=200, repeat=5))
+    print("  the right-hand side's wheel-rail forces, part by part (calls per evaluation):")
+    for label, t, calls in parts:
+        print(f"    {label:<46} {t * 1e6:8.1f} us  x {calls}  {calls * t / t_eig:9.2f} x eig")
+    total = sum(t * calls for _, t, calls in parts)
+    print(f"    {'the parts together':<46} {total * 1e6:8.1f} us       {total / t_eig:9.2f} x eig")
+    rest = t_rhs - total
+    print(
+        f"    {'the rest (calls between them, the vehicle x)':<46} {rest * 1e6:8.1f} us       {rest / t_eig:9.2f} x eig"
+    )
 
 
 def bench_nonlinear(model, params, t_eig) -> None:

@@ -1,0 +1,54 @@
+"""The parts of one evaluation of the nonlinear vehicle's wheel-rail forces, timed one by one (issue 22, item 7).
+
+``bench_vehicle`` prints these rows below the right-hand side: where the time of one right-hand side goes. Each part
+is called with the arguments the kernel (``railhunt.nonlinear.wheelrail.WheelRail._kernel``) gives it at the bench's
+state; the parts run on arrays of the eight contact points (four wheelsets, two wheels), so their time is NumPy's
+per-call overhead more than their arithmetic.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["kernel_parts"]
+
+
+def kernel_parts(veh, x, v: float, timer) -> list[tuple[str, float, int]]:
+    """The kernel's parts at state ``x`` and speed ``v``: (label, seconds per call, calls per evaluation).
+
+    ``timer(fn)`` times one call of ``fn`` (s). Private attributes of the wheel-rail object are read here (a bench,
+    not an API): the kernel's own arguments, so that each part is timed on the arrays it sees.
+    """
+    wr = veh.wheelrail
+    creepages, normal_force, contact_forces = wr.formulation
+    w = wr._gather(x, wr._xidx, 4)
+    y, psi, yd, psid = w
+    u = y[0]
+    k = wr._constants(y.shape)
+    g, extra, kc = wr.geometry.wheels(u)
+    c3, s3 = np.cos(g[3:]), np.sin(g[3:])
+    r, c, sn = g[:2], c3[:2], s3[:2]
+    e_c, e_o, roll_rate = (k["e"], k["e"], k["zero"]) if extra is None else (extra[:2], extra[1:3], extra[3:] * yd)
+    cargs = (k["side"], v, yd, psi, psid, roll_rate, r, c, sn, e_c, k["r0"], k["spin"])
+    xi_x, xi_y, phi = creepages(*cargs)
+    call, lc = wr._call, k["law"]
+    N = k["Q"] / c
+    coefficients = k["coefficients"]
+    parts = [("gather the wheelsets' states", lambda: wr._gather(x, wr._xidx, 4), 1)]
+    parts.append(("contact geometry at the contact points (table)", lambda: wr.geometry.wheels(u), 1))
+    parts.append(("contact angles' cosines and sines", lambda: (np.cos(g[3:]), np.sin(g[3:])), 1))
+    parts.append(("creepages (generated)", lambda: creepages(*cargs), 1))
+    if wr._vary:
+        sk = wr._point.rows(kc, u.ndim)
+        coefficients = wr._point.at(sk, N, k["zero"])
+        parts.append(("Kalker's coefficients at the contact points", lambda: wr._point.at(sk, N, k["zero"]), 2))
+    prepared = call.prepare(xi_x, xi_y, phi, lc, v)
+    parts.append(("the law's part independent of N", lambda: call.prepare(xi_x, xi_y, phi, lc, v), 1))
+    parts.append((f"creep law ({wr.law})", lambda: call(xi_x, xi_y, phi, N, coefficients, lc, prepared, False), 2))
+    Fx, Fy, Mz = call(xi_x, xi_y, phi, N, coefficients, lc, prepared, False)
+    sF = k["side3"] * Fy[[0, 1, 0]]
+    nargs = (k["Q"], sF[:2], sF[1:], r, g[1:3], c, sn, c3[1:], s3[1:], e_c, e_o)
+    parts.append(("normal forces (generated)", lambda: normal_force(*nargs), 1))
+    fargs = (k["side"], N, Fx, Fy, Mz, c, sn, e_c)
+    parts.append(("forces on the wheelsets (generated)", lambda: contact_forces(*fargs), 1))
+    return [(label, timer(fn), calls) for label, fn, calls in parts]
