@@ -188,3 +188,24 @@ def test_a_branch_from_a_given_cycle_below_the_hopf_range():
     assert d.folds == pytest.approx([-0.25], abs=1e-4)
     assert d.critical_speed == pytest.approx(-0.25, abs=1e-4)
     assert any(not o.stable for o in d.orbits) and any(o.stable for o in d.orbits)
+
+
+def test_a_branch_whose_corrector_fails_ends_with_the_reason_at_its_last_point(monkeypatch):
+    """Newton's method made to fail from the cycles beyond 0.3 (a corner it cannot pass, as flange contact): the
+    branch from the Hopf point stops at its last converged orbit, before the fold, and says so, not in silence."""
+    import railhunt.nonlinear.pathfollow as pathfollow
+
+    real = pathfollow.corrector
+
+    def corrector(system, o, h, D, rtol):
+        return None if o.amplitude > 0.3 else real(system, o, h, D, rtol)
+
+    monkeypatch.setattr(pathfollow, "corrector", corrector)
+    d = diagram(NormalForm(), -0.4, 0.1, dv_max=0.05, v_scale=0.1)
+    (end,) = [e for e in d.events if e.kind == "end"]
+    last = d.branch("hopf")[-1]
+    assert end.speed == last.speed and end.amplitude == last.amplitude > 0.3
+    assert max(o.amplitude for o in d.orbits) == last.amplitude  # nothing followed beyond it
+    assert end.extra["reason"] == "Newton's method does not converge however short the step"
+    assert any(n.startswith("the hopf branch stopped at") and n.endswith("however short the step") for n in d.notes)
+    assert not [e for e in d.events if e.kind == "fold"] and d.critical_speed is None  # no stable orbit reached
