@@ -408,3 +408,41 @@ def test_a_hunting_motion_below_the_speed_that_leaves_the_track_is_walked_from_t
     assert len(walks) == 1 and walks[0][2] == pytest.approx(tried[3]) and tried[3] < 27.0
     assert r.nonlinear_critical_speed == 25.0 and r.critical_kind == "quasi-periodic"
     assert "no_hunting" not in r.settings and f"simulated at {tried[3]:.3f} m/s" in r.settings["note"]
+
+
+def test_a_branch_that_stops_is_no_failed_start_of_a_periodic_hunting(monkeypatch):
+    """A periodic hunting motion at vmax whose cycle starts a branch, and a branch from the Hopf point that stops
+    short of vmax (Newton's method does not converge however short the step): the hunting is periodic, so no walk
+    runs; only the starting cycle's own failure to converge sends a periodic motion to the walk."""
+    import sys
+
+    import railhunt
+    import railhunt.nonlinear.critical as critical
+    from railhunt.nonlinear.diagram import Diagram
+    from railhunt.nonlinear.folds import Event
+    from railhunt.nonlinear.limitcycle import Section
+    from railhunt.nonlinear.orbit import Orbit
+    from railhunt.nonlinear.vehicle import vehicle
+
+    m = railhunt.load_model("coach17")
+    veh = vehicle(m, m.parameters())
+    x = np.zeros(2 * veh.n)
+    section = Section(30.0, np.array([x, x]), np.array([0.0, 0.5]), 9.0e-3, np.array([9.0e-3, 9.01e-3, 9.0e-3]))
+    orbits = (
+        Orbit(24.0, 0.5, x, np.array([3.0e-3]), np.array([1.5]), 0.0, branch="hopf"),
+        Orbit(25.0, 0.5, x, np.array([8.3e-3]), np.array([0.8]), 0.0, branch="hopf"),
+        Orbit(30.0, 0.5, x, np.array([9.0e-3]), np.array([0.8]), 0.0, branch="cycle"),
+    )
+    events = (Event("fold", 23.85, 7.05e-3, "hopf"), Event("end", 27.3, 8.9e-3, "hopf", {"reason": "..."}))
+    stopped = (
+        "the hopf branch stopped at 27.3, amplitude 0.0089: Newton's method does not converge however short the step"
+    )
+    fake = Diagram(24.2, 0.5, "subcritical", -1.0, orbits, events, 23.85, 7.05e-3, (stopped,))
+    walks = []
+    monkeypatch.setattr(critical, "_simulated_cycle", lambda *a: section)
+    monkeypatch.setattr(sys.modules["railhunt.nonlinear.diagram"], "diagram", lambda *a, **k: fake)
+    monkeypatch.setattr(critical, "walk", lambda *a, **k: walks.append(k))
+    r = critical.path(veh, 10.0, 30.0, 2.5)
+    assert not walks and r.settings["hunting_not_periodic"] is False
+    assert r.nonlinear_critical_speed == 30.0 and r.critical_kind == "periodic"  # the hunting's own branch
+    assert stopped in r.settings["note"] and "not a periodic orbit the shooting converges to" not in r.settings["note"]

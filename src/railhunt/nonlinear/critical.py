@@ -232,7 +232,8 @@ def path(
             notes.append(f"the hunting is simulated at {top:.3f} m/s, the highest speed tried that keeps the track")
     if searched:
         settings["on_track"] = searched
-    failed = any("does not converge" in n for n in notes)
+    # the simulated cycle's own start failed (not a branch that stopped: its note says "does not converge" too)
+    failed = any(n.startswith("the starting cycle") and "does not converge" in n for n in notes)
     settings["hunting_not_periodic"] = bool(sim is not None and (sim.kind != "periodic" or failed))
     if sim is not None:
         settings["hunting_motion"] = sim.to_dict()
