@@ -81,12 +81,12 @@ def phases(method: str, lines: list[tuple[float, str]], total: float) -> dict:
 
     Each line ends a piece of work: a point of a branch (``path: ... branch``), a constant-speed run of the
     hunting walk (``hunting walk:``), a coarse speed of the stepped continuation (``continuation: speed k``).
-    For the path following: ``start`` (the Hopf point, the motion simulated at ``--vmax`` and the branch from the
-    Hopf point, up to the walk's first run), ``walk_coarse`` (its steps down to the first loss, ``walk_coarse_runs``
-    runs), ``walk_loss`` (the bisection and the last loss tried again, ``walk_loss_runs`` runs) and ``end`` (the
-    section at the lowest speed, the branch started there, the output). For the stepped continuation:
-    ``coarse`` (``coarse_runs`` speeds) and ``loss`` (the holds and the bisection). Seconds; None where there is
-    no such piece.
+    For the path following: ``start`` (start-up, the Hopf point, the motion simulated at ``--vmax`` and the branch
+    from the Hopf point, up to the walk's line ``hunting walk: from``), ``walk_coarse`` (its steps down to the first
+    loss, ``walk_coarse_runs`` runs), ``walk_loss`` (the bisection and the last loss tried again, ``walk_loss_runs``
+    runs) and ``end`` (the section at the lowest speed, the branch started there, the output). For the stepped
+    continuation: ``coarse`` (``coarse_runs`` speeds) and ``loss`` (the holds and the bisection). Seconds; None
+    where there is no such piece.
     """
     if method == "continuation":
         coarse = [t for t, line in lines if "continuation: speed" in line]
@@ -94,11 +94,13 @@ def phases(method: str, lines: list[tuple[float, str]], total: float) -> dict:
         return {"coarse": round(end, 1), "coarse_runs": len(coarse), "loss": round(total - end, 1)}
     if method != "path":
         return {}
-    walk = [(k, t, line) for k, (t, line) in enumerate(lines) if "hunting walk:" in line]
+    walk = [(k, t, line) for k, (t, line) in enumerate(lines) if "hunting walk:" in line and " from " not in line]
     if not walk:
         return {"start": round(total, 1), "walk_coarse": None, "walk_loss": None, "end": None}
-    first = walk[0][0]
-    start = max((t for t, line in lines[:first] if "path:" in line), default=0.0)
+    begun = [t for t, line in lines if line.startswith("railhunt: hunting walk: from ")]
+    start = (
+        begun[0] if begun else max((t for t, line in lines[: walk[0][0]] if "railhunt: path: " in line), default=0.0)
+    )
     lost = next((i for i, (_, _, line) in enumerate(walk) if ", lost," in line), len(walk) - 1)
     coarse_end, last = walk[lost][1], walk[-1][1]
     return {

@@ -17,7 +17,9 @@ def kernel_parts(veh, x, v: float, timer) -> list[tuple[str, float, int]]:
     """The kernel's parts at state ``x`` and speed ``v``: (label, seconds per call, calls per evaluation).
 
     ``timer(fn)`` times one call of ``fn`` (s). Private attributes of the wheel-rail object are read here (a bench,
-    not an API): the kernel's own arguments, so that each part is timed on the arrays it sees.
+    not an API): the kernel's own arguments, so that each part is timed on arrays of the shapes it sees (the law
+    and the coefficients after the first at the first guess N = Q / cos(delta), not at the solved normal forces:
+    the same operations). Not timed here, and so in the rest: the track inputs' gather (the bench's are zero).
     """
     wr = veh.wheelrail
     creepages, normal_force, contact_forces = wr.formulation
@@ -34,21 +36,30 @@ def kernel_parts(veh, x, v: float, timer) -> list[tuple[str, float, int]]:
     call, lc = wr._call, k["law"]
     N = k["Q"] / c
     coefficients = k["coefficients"]
+    again = wr._vary or wr.law != "linear"  # the law depends on N: evaluated again at the normal forces
+    later = int(wr.normal_iterations) if again else 0  # the fixed-point steps after the first guess
     parts = [("gather the wheelsets' states", lambda: wr._gather(x, wr._xidx, 4), 1)]
     parts.append(("contact geometry at the contact points (table)", lambda: wr.geometry.wheels(u), 1))
     parts.append(("contact angles' cosines and sines", lambda: (np.cos(g[3:]), np.sin(g[3:])), 1))
     parts.append(("creepages (generated)", lambda: creepages(*cargs), 1))
     if wr._vary:
+        parts.append(("the coefficient table's rows", lambda: wr._point.rows(kc, u.ndim), 1))
         sk = wr._point.rows(kc, u.ndim)
         coefficients = wr._point.at(sk, N, k["zero"])
-        parts.append(("Kalker's coefficients at the contact points", lambda: wr._point.at(sk, N, k["zero"]), 2))
+        parts.append(("Kalker's coefficients at the contact points", lambda: wr._point.at(sk, N, k["zero"]), 1 + later))
     prepared = call.prepare(xi_x, xi_y, phi, lc, v)
     parts.append(("the law's part independent of N", lambda: call.prepare(xi_x, xi_y, phi, lc, v), 1))
-    parts.append((f"creep law ({wr.law})", lambda: call(xi_x, xi_y, phi, N, coefficients, lc, prepared, False), 2))
+
+    def law(lateral_only):
+        return lambda: call(xi_x, xi_y, phi, N, coefficients, lc, prepared, lateral_only)
+
+    if again:  # the first guess needs the lateral force only
+        parts.append((f"creep law ({wr.law}), lateral force only", law(True), 1))
+    parts.append((f"creep law ({wr.law})", law(False), max(1, later)))
     Fx, Fy, Mz = call(xi_x, xi_y, phi, N, coefficients, lc, prepared, False)
     sF = k["side3"] * Fy[[0, 1, 0]]
     nargs = (k["Q"], sF[:2], sF[1:], r, g[1:3], c, sn, c3[1:], s3[1:], e_c, e_o)
-    parts.append(("normal forces (generated)", lambda: normal_force(*nargs), 1))
+    parts.append(("normal forces (generated)", lambda: normal_force(*nargs), max(1, later)))
     fargs = (k["side"], N, Fx, Fy, Mz, c, sn, e_c)
     parts.append(("forces on the wheelsets (generated)", lambda: contact_forces(*fargs), 1))
     return [(label, timer(fn), calls) for label, fn, calls in parts]

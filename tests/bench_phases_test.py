@@ -14,7 +14,8 @@ spec.loader.exec_module(bifurcation)
 PATH = [
     (1.0, "railhunt: note: S1002: e_left computed"),
     (20.0, "railhunt: path: hopf branch, 30.405 m/s, 0.061 mm, stable (1 orbits, 16.2 s)"),
-    (30.0, "railhunt: path: hopf branch, 30.229 m/s, 0.024 mm, stable (16 orbits, 33.0 s)"),
+    (25.0, "railhunt: path: hopf branch, 30.229 m/s, 0.024 mm, stable (16 orbits, 33.0 s)"),
+    (30.0, "railhunt: hunting walk: from 40.000 m/s down"),
     (45.0, "railhunt: hunting walk: 40.000 m/s, hunting, 4.584 mm"),
     (60.0, "railhunt: hunting walk: 37.500 m/s, hunting, 2.548 mm"),
     (62.0, "railhunt: hunting walk: 35.000 m/s, lost, 0.102 mm"),
@@ -44,3 +45,8 @@ def test_a_path_without_a_walk_is_all_start():
 def test_the_continuation_time_is_split_at_its_last_coarse_speed():
     lines = [(8.0, "railhunt: continuation: speed 1 of 13"), (17.5, "railhunt: continuation: speed 2 of 13")]
     assert bifurcation.phases("continuation", lines, 50.0) == {"coarse": 17.5, "coarse_runs": 2, "loss": 32.5}
+
+
+def test_without_the_walks_first_line_its_start_is_the_branchs_last_point():
+    lines = [line for line in PATH if " from " not in line[1]]
+    assert bifurcation.phases("path", lines, 90.0)["start"] == 25.0

@@ -38,10 +38,11 @@ def test_the_loss_that_ends_the_walk_is_entered_from_the_lowest_speeds_state(mon
 
 
 def test_no_second_look_where_the_bisection_ended_on_a_loss_from_the_lowest_state(monkeypatch):
-    runs = _fake(monkeypatch, 0.1)
-    w = hunting.walk(None, 10.0, 40.0, 2.5, refine=4)
+    runs, said = _fake(monkeypatch, 0.1), []
+    w = hunting.walk(None, 10.0, 40.0, 2.5, refine=4, progress=lambda *a: said.append(a))
     assert w.lowest == pytest.approx(24.0625) and w.lost == pytest.approx(23.90625)
     assert len(runs) == 8 + 4  # 40 down to 22.5 (lost), four bisections: the last one lost from 24.0625's state
+    assert said[0] == (40.0, None, None) and len(said) == 1 + len(runs)  # the walk begins, then each run
 
 
 def test_a_hunting_kept_down_to_vmin_from_lower_states_has_no_loss(monkeypatch):

@@ -218,6 +218,9 @@ def _ramp_progress(done, total, v):
 
 
 def _walk_progress(v, hunting, amplitude):
+    if hunting is None:  # the walk begins
+        print(f"railhunt: hunting walk: from {v:.3f} m/s down", file=sys.stderr, flush=True)
+        return
     state = "hunting" if hunting else "lost"
     print(f"railhunt: hunting walk: {v:.3f} m/s, {state}, {amplitude * 1e3:.3f} mm", file=sys.stderr, flush=True)
 

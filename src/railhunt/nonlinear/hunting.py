@@ -217,7 +217,8 @@ def walk(
     floor, window, duration, method, ghost
         As for :func:`settle`.
     progress : callable, optional
-        ``progress(speed, hunting, amplitude)`` after each run.
+        ``progress(speed, hunting, amplitude)`` after each run, and ``progress(vmax, None, None)`` once before
+        the first.
 
     Returns
     -------
@@ -225,6 +226,8 @@ def walk(
     """
     opts = {"floor": floor, "window": window, "duration": duration, "method": method, "ghost": ghost}
     x = initial_state(vehicle, disturbance)
+    if progress:
+        progress(float(vmax), None, None)
     points, last, lost = [], None, None
 
     def run(v, x0):
