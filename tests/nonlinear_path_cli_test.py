@@ -412,8 +412,8 @@ def test_a_hunting_motion_below_the_speed_that_leaves_the_track_is_walked_from_t
 
 def test_a_branch_that_stops_is_no_failed_start_of_a_periodic_hunting(monkeypatch):
     """A periodic hunting motion at vmax whose cycle starts a branch, and a branch from the Hopf point that stops
-    short of vmax (Newton's method does not converge however short the step): the hunting is periodic, so no walk
-    runs; only the starting cycle's own failure to converge sends a periodic motion to the walk."""
+    short of vmax with a note that says "does not converge": the hunting is periodic, so no walk runs; only the
+    starting cycle's own failure to converge sends a periodic motion to the walk."""
     import sys
 
     import railhunt

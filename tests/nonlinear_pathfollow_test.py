@@ -206,6 +206,6 @@ def test_a_branch_whose_corrector_fails_ends_with_the_reason_at_its_last_point(m
     last = d.branch("hopf")[-1]
     assert end.speed == last.speed and end.amplitude == last.amplitude > 0.3
     assert max(o.amplitude for o in d.orbits) == last.amplitude  # nothing followed beyond it
-    assert end.extra["reason"] == "Newton's method does not converge however short the step"
+    assert end.extra["reason"] == "the corrector fails however short the step"
     assert any(n.startswith("the hopf branch stopped at") and n.endswith("however short the step") for n in d.notes)
     assert not [e for e in d.events if e.kind == "fold"] and d.critical_speed is None  # no stable orbit reached

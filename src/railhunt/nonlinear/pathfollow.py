@@ -136,9 +136,9 @@ def follow(
     A sign change of the tangent's speed component is a fold unless the new point lies on the branch
     already followed with its tangent reversed (a retrace); the step is then halved, and after three
     retraces the branch ends there ("end", reason "the branch returns on itself"). A failed corrector
-    halves the step; below a thousandth of ``ds`` the branch ends at its last point ("end", reason
-    "Newton's method does not converge however short the step"), and after twelve steps below 0.02 ``ds``
-    at the point reached ("end", reason "non-smooth point").
+    (no convergence, or a speed change above ``dv_max``) halves the step; below a thousandth of ``ds``
+    the branch ends at its last point ("end", reason "the corrector fails however short the step"),
+    and after twelve steps below 0.02 ``ds`` at the point reached ("end", reason "non-smooth point").
     """
     D = scales(system, start.period, v_scale)
     pts, events = [start], []
@@ -150,7 +150,7 @@ def follow(
         if got is None or abs(got[0].speed - o.speed) > dv_max:
             h *= 0.5
             if h < h_min:  # say where and why the branch stops (coach17 conical: flange contact at 37.3 m/s)
-                why = "Newton's method does not converge however short the step"
+                why = "the corrector fails however short the step"
                 events.append(Event("end", o.speed, o.amplitude, o.branch, {"reason": why}))
                 break
             continue
