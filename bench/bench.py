@@ -95,9 +95,21 @@ def main() -> int:
     params = model.parameters()
     system = model.system(params)
     v = 50.0
-    t_eig = median_time(lambda: np.linalg.eig(system.state_matrix(v)), repeat=9, number=50)
+
+    def unit() -> float:
+        """One eigen-decomposition of A(v), s; measured again before each section (a virtual machine's speed
+        wanders within a run: session 12's first unit was 677 us, its speed goals' eigvals 0.20 ms)."""
+        return median_time(lambda: np.linalg.eig(system.state_matrix(v)), repeat=9, number=50)
+
+    t_eig = unit()
     print("railhunt benchmark (coach17, Table 1)")
     print(f"  unit: one eigen-decomposition of A(v), 34 x 34 = {t_eig * 1e6:.1f} us\n")
+
+    def again() -> float:
+        t = unit()
+        print(f"\n  (the unit measured again for the rows below: {t * 1e6:.1f} us)")
+        return t
+
     if "--vehicle" in sys.argv:  # the unit and the nonlinear vehicle's two rows alone (issue 22, item 7)
         bench_vehicle(model, params, t_eig, _s1002_polach(model, params)[0])
         return 0
@@ -121,14 +133,15 @@ def main() -> int:
 
     quick = "--quick" in sys.argv
     print_goals(1000 if quick else 10_000)
-    bench_comfort(model, params, system, t_eig, t_eigvals)
-    bench_nonlinear(model, params, t_eig)
-    bench_contact(t_eig)
-    bench_curving(model, params, t_eig)
+    t_c = again()  # and the eigenvalues-only solve beside it, the comfort rows' second unit
+    bench_comfort(model, params, system, t_c, median_time(lambda: np.linalg.eigvals(system.state_matrix(v)), number=50))
+    bench_nonlinear(model, params, again())
+    bench_contact(again())
+    bench_curving(model, params, again())
     if not quick:  # path following against the stepped continuation on S1002/60E1, a few minutes
         from bifurcation import bench_rows
 
-        bench_rows(t_eig)
+        bench_rows(again())
     return 0
 
 
