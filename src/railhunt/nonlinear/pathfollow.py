@@ -138,7 +138,7 @@ def follow(
     retraces the branch ends there ("end", reason "the branch returns on itself"). A failed corrector
     (no convergence, or a speed change above ``dv_max``) halves the step; below a thousandth of ``ds``
     the branch ends at its last point ("end", reason "the corrector fails however short the step"),
-    and after twelve steps below 0.02 ``ds`` at the point reached ("end", reason "non-smooth point").
+    and after twelve steps below 0.02 ``ds`` at the point reached ("end", reason "a non-smooth point").
     """
     D = scales(system, start.period, v_scale)
     pts, events = [start], []
@@ -174,7 +174,7 @@ def follow(
             progress(new)
         stalled = stalled + 1 if h < 0.02 * ds else 0
         if stalled >= 12:  # a corner of the branch (grazing flange contact, a kink of a table): Newton cannot pass it
-            events.append(Event("end", new.speed, new.amplitude, new.branch, {"reason": "non-smooth point"}))
+            events.append(Event("end", new.speed, new.amplitude, new.branch, {"reason": "a non-smooth point"}))
             break
         if not (vmin <= new.speed <= vmax) or new.amplitude < min_amplitude:
             break
