@@ -25,19 +25,21 @@ run: $(STAMP)
 # One BLAS thread per test process: many small products run faster so, and the results do not depend on how a
 # machine splits a reduction (the S1002 hunting branch of the long tests stalls at the contact jump with two).
 ONE_BLAS := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
+# Two test processes (pytest-xdist), one per core of the 2-core machine the suite's 5 minutes are set for.
+WORKERS := -n 2
 
 test: $(STAMP)
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
-	$(ONE_BLAS) $(PY) -m pytest -m "not long"
+	$(ONE_BLAS) $(PY) -m pytest -m "not long" $(WORKERS)
 
 test-long: $(STAMP)
-	$(ONE_BLAS) $(PY) -m pytest -m long
+	$(ONE_BLAS) $(PY) -m pytest -m long $(WORKERS)
 
 test-fast: $(STAMP)
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
-	$(PY) -m pytest -m "not slow"
+	$(ONE_BLAS) $(PY) -m pytest -m "not slow" $(WORKERS)
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .
