@@ -333,7 +333,7 @@ def diagram(
                 events += ev
     for e in events:
         if e.kind == "end":
-            why = (e.extra or {}).get("reason", "a non-smooth point")
+            why = e.extra["reason"]  # every end of a branch says why (pathfollow.follow)
             notes.append(f"the {e.branch} branch stopped at {e.speed:.6g}, amplitude {e.amplitude:.3g}: {why}")
     v_c, a_c = lowest_stable(orbits, events)
     if v_c is not None and v_c <= vmin + 1e-9 * max(1.0, abs(vmin)):
