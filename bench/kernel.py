@@ -8,8 +8,6 @@ per-call overhead more than their arithmetic.
 
 from __future__ import annotations
 
-import numpy as np
-
 __all__ = ["kernel_parts"]
 
 
@@ -27,8 +25,7 @@ def kernel_parts(veh, x, v: float, timer) -> list[tuple[str, float, int]]:
     y, psi, yd, psid = w
     u = y[0]
     k = wr._constants(y.shape)
-    g, extra, kc = wr.geometry.wheels(u)
-    c3, s3 = np.cos(g[3:]), np.sin(g[3:])
+    g, extra, kc, c3, s3 = wr.geometry.wheels_trig(u)
     r, c, sn = g[:2], c3[:2], s3[:2]
     e_c, e_o, roll_rate = (k["e"], k["e"], k["zero"]) if extra is None else (extra[:2], extra[1:3], extra[3:] * yd)
     cargs = (k["side"], v, yd, psi, psid, roll_rate, r, c, sn, e_c, k["r0"], k["spin"])
@@ -39,14 +36,11 @@ def kernel_parts(veh, x, v: float, timer) -> list[tuple[str, float, int]]:
     again = wr._vary or wr.law != "linear"  # the law depends on N: evaluated again at the normal forces
     later = int(wr.normal_iterations) if again else 0  # the fixed-point steps after the first guess
     parts = [("gather the wheelsets' states", lambda: wr._gather(x, wr._xidx, 4), 1)]
-    parts.append(("contact geometry at the contact points (table)", lambda: wr.geometry.wheels(u), 1))
-    parts.append(("contact angles' cosines and sines", lambda: (np.cos(g[3:]), np.sin(g[3:])), 1))
+    parts.append(("contact geometry, the angles' cosines and sines", lambda: wr.geometry.wheels_trig(u), 1))
     parts.append(("creepages (generated)", lambda: creepages(*cargs), 1))
     if wr._vary:
         parts.append(("the coefficient table's rows", lambda: wr._point.rows(kc, u.ndim), 1))
-        sk = wr._point.rows(kc, u.ndim)
-        coefficients = wr._point.at(sk, N, k["zero"])
-        parts.append(("Kalker's coefficients at the contact points", lambda: wr._point.at(sk, N, k["zero"]), 1 + later))
+        coefficients = wr._point.bind(wr._point.rows(kc, u.ndim))  # (the law evaluates them at its N)
     prepared = call.prepare(xi_x, xi_y, phi, lc, v)
     parts.append(("the law's part independent of N", lambda: call.prepare(xi_x, xi_y, phi, lc, v), 1))
 

@@ -18,6 +18,7 @@ from scipy.interpolate import PchipInterpolator
 
 from railhunt.contact.pointwise import point_creep
 from railhunt.errors import RailhuntError
+from railhunt.nonlinear.creepkernel import compiled, flat
 
 __all__ = ["Geometry", "conical_geometry", "table_geometry"]
 
@@ -91,7 +92,7 @@ class Geometry:
             order = [0, 1, 0, 2, 3, 2] + ([4, 5, 4, 6, 6] if ne else []) + list(range(4 + ne, nr))
             coef = np.concatenate([coef, coef[:, order, :]], axis=1)
             slices += (("wheels", slice(nr, nr + len(order))),)
-            # one interval more, at the table's end: the end value and slope (a uniform table's _locate clamps there),
+            # one interval more, at the table's end: the end value and slope (where a uniform table's location clamps),
             # each as the last interval's cubic gives it at s = h (the same operations, so the same numbers)
             h = self.y[-1] - self.y[-2] if not uniform else (self.y[-1] - self.y[0]) / (self.y.size - 1)
             last = coef[:, :, -1]
@@ -109,53 +110,32 @@ class Geometry:
                 self._coef[name] = np.ascontiguousarray(coef[:, sl, :])
             object.__setattr__(self, "_inv_h", (self.y.size - 1) / (self.y[-1] - self.y[0]))
             object.__setattr__(self, "_h", (self.y[-1] - self.y[0]) / (self.y.size - 1))
+            object.__setattr__(self, "_y", np.ascontiguousarray(self.y, dtype=float))
         object.__setattr__(self, "uniform", uniform)
         object.__setattr__(self, "_by_shape", {})
 
-    def _locate(self, u):
-        """Interval index k and the offset s = u - y_k, clamped to the table (end values beyond it)."""
-        y = self.y
-        m = y.size - 1
-        if self.uniform:  # x = (u - y_0) / h clamped to [0, m]; k its integer part, s = (x - k) h (k = m: the end)
-            c = self._uniform_constants(u.shape)  # y_0, 1 / h, 0, m, h at u's shape (no scalar operands)
-            x = u - c[0]
-            x *= c[1]
-            np.maximum(x, c[2], out=x)
-            np.minimum(x, c[3], out=x)
-            s, k = np.modf(x)  # (x - k is exact)
-            s *= c[4]
-            return k.astype(np.intp), s
-        k = np.clip(np.searchsorted(y, u) - 1, 0, m - 1)
-        s = np.minimum(np.maximum(u, y[0]), y[-1]) - y[k]
-        return k, s
+    def _interpolate(self, which, u, derivative=False, trig=None):
+        """The rows of block ``which`` at u, (rows, *u.shape): the interval of u (clamped to the table: its end values
+        beyond it), its cubic by Horner's rule, compiled (:func:`railhunt.nonlinear.compiled.table`); with
+        ``trig = (first, count)`` the cosines and sines of ``count`` rows from ``first`` appended."""
+        shape = np.shape(u)
+        first, count = (0, 0) if trig is None else trig
+        coef = self._coef[which]
+        out = compiled().table(
+            flat(u, shape), coef, self.uniform, self._y, self._inv_h, self._h, derivative, first, count
+        )
+        return out.reshape((coef.shape[1] + 2 * count,) + shape)
 
-    def _uniform_constants(self, shape):
-        """y_0, 1 / h, 0, m and h of a uniform table as arrays of ``shape``, built once per shape (NumPy's operations
-        on small arrays cost more with a scalar operand; the values, so the results, are the same)."""
-        c = self._by_shape.get(shape)
-        if c is None:
-            y = self.y
-            values = (y[0], self._inv_h, 0.0, float(y.size - 1), self._h)
-            c = tuple(np.full(shape, value, dtype=float) for value in values)
+    def _conical(self, u, trig):
+        """Conical wheels' r_L, r_R, r_L, delta_L, delta_R, delta_L (and the cosines and sines): (6 or 12, *u.shape)."""
+        shape = np.shape(u)
+        p = self._by_shape.get(shape)
+        if p is None:  # r0, gamma and the angle's slope at u's shape (one per wheelset, or one), built once per shape
+            p = tuple(flat(a, shape) for a in (self.r0, self.gamma, self.angle_slope))
             if len(self._by_shape) < 64:
-                self._by_shape[shape] = c
-        return c
-
-    def _interpolate(self, which, u, derivative=False):
-        """The rows of block ``which`` at u, (rows, *u.shape): one gather of the cubic's coefficients, Horner's rule."""
-        k, s = self._locate(u)
-        c = self._coef[which].take(k, axis=2)  # (4, rows, *u.shape)
-        if derivative:
-            d = (3.0 * c[0] * s + 2.0 * c[1]) * s + c[2]
-            inside = (u >= self.y[0]) & (u <= self.y[-1])
-            return np.where(inside, d, 0.0)
-        out = c[0] * s
-        out += c[1]
-        out *= s
-        out += c[2]
-        out *= s
-        out += c[3]
-        return out
+                self._by_shape[shape] = p
+        out = compiled().conical(flat(u, shape), *p, trig)
+        return out.reshape((out.shape[0],) + shape)
 
     def __call__(self, u):
         """(r_left, r_right, delta_left, delta_right) at u, as one array (4, *u.shape).
@@ -164,13 +144,7 @@ class Geometry:
         """
         u = np.asarray(u, dtype=float)
         if self.columns is None:
-            out = np.empty((4,) + u.shape)
-            gu = self.gamma * u
-            np.add(self.r0, gu, out=out[0])
-            np.subtract(self.r0, gu, out=out[1])
-            np.arctan(self.angle_slope * u, out=out[2])
-            np.negative(out[2], out=out[3])
-            return out
+            return self._conical(u, False)[[0, 1, 3, 4]]
         return self._interpolate("columns", u)
 
     def derivative(self, u):
@@ -256,18 +230,36 @@ class Geometry:
         creeps : numpy.ndarray or None
             As :meth:`creeps`.
         """
+        g, extra, kc, _, _ = self._wheels(u, None)
+        return g, extra, kc
+
+    def wheels_trig(self, u):
+        """:meth:`wheels` and the cosines and sines of the three contact angles, in one compiled call (the hot path).
+
+        Parameters
+        ----------
+        u : numpy.ndarray
+            Relative lateral displacement per wheelset, m.
+
+        Returns
+        -------
+        wheel, extras, creeps : numpy.ndarray or None
+            As :meth:`wheels`.
+        cos, sin : numpy.ndarray
+            ``(3, *u.shape)``: cos and sin of delta_left, delta_right, delta_left.
+        """
+        return self._wheels(u, (3, 3))
+
+    def _wheels(self, u, trig):
         if self.columns is None:
-            out = np.empty((6,) + u.shape)
-            gu = self.gamma * u
-            np.add(self.r0, gu, out=out[0])
-            np.subtract(self.r0, gu, out=out[1])
-            np.arctan(self.angle_slope * u, out=out[3])
-            np.negative(out[3], out=out[4])
-            out[2], out[5] = out[0], out[3]
-            return out, None, None
-        g = self._interpolate("wheels", u)
+            out = self._conical(u, trig is not None)
+            return out[:6], None, None, out[6:9], out[9:12]
+        g = self._interpolate("wheels", u, trig=trig)
         j = 6 if self.extra is None else 11
-        return g[:6], (g[6:11] if self.extra is not None else None), (g[j:] if self.creep is not None else None)
+        nr = g.shape[0] - (0 if trig is None else 6)
+        extra = g[6:11] if self.extra is not None else None
+        creep = g[j:nr] if self.creep is not None else None
+        return g[:6], extra, creep, g[nr : nr + 3], g[nr + 3 : nr + 6]
 
     def evaluate(self, u):
         """``(self(u), self.extras(u))`` in one gather of the interpolant's coefficients.

@@ -17,7 +17,15 @@ from __future__ import annotations
 import numpy as np
 
 from railhunt.errors import RailhuntError
-from railhunt.nonlinear.creepkernel import SCALARS, kalker_kernel, polach_kernel, polach_spin_factor, saturate
+from railhunt.nonlinear.creepkernel import (
+    SCALARS,
+    compiled,
+    kalker_kernel,
+    operands,
+    polach_kernel,
+    polach_spin_factor,
+    saturate,
+)
 
 __all__ = ["LAWS", "kalker_linear", "shen_hedrick_elkins", "polach", "polach_creepage", "creep_forces"]
 
@@ -112,11 +120,10 @@ def polach_creepage(xi_x, xi_y, phi, semi_axes=None, constants=None):
     if constants is None:
         a, factor = polach_spin_factor(semi_axes)
     else:
-        a, factor = constants["a"], constants["spin_factor"]
-    sy_c = xi_y + phi * a
-    sy_c = np.where(np.abs(sy_c) <= np.abs(xi_y), sy_c, xi_y)
-    s_c = np.hypot(xi_x, sy_c)
-    return sy_c, s_c, s_c * factor
+        a, factor = float(constants["a"].flat[0]), float(constants["spin_factor"].flat[0])
+    shape, ops = operands(xi_x, xi_y, phi)
+    sy_c, s_c, spin_scale = compiled().polach_creepage(*ops, a, factor)
+    return sy_c.reshape(shape), s_c.reshape(shape), spin_scale.reshape(shape)
 
 
 def polach(

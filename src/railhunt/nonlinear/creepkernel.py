@@ -10,10 +10,96 @@ Hedrick & Elkins 1983; Polach 1999, 2005), documented in :mod:`railhunt.nonlinea
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["SCALARS", "law_constants", "kalker_kernel", "saturate", "she_kernel", "polach_spin_factor", "polach_kernel"]
+__all__ = [
+    "AtRows",
+    "SCALARS",
+    "compiled",
+    "law_constants",
+    "kalker_kernel",
+    "saturate",
+    "she_kernel",
+    "polach_spin_factor",
+    "polach_kernel",
+]
+
+
+_COMPILED = None
+_F8 = np.dtype(float)
+#: The rows argument of the compiled laws when the coefficients are given (no rows).
+NO_ROWS = np.empty((0, 0))
+
+
+class AtRows(NamedTuple):
+    """The coefficients at the contact point as the laws' call takes them: the rows (K, L) of
+    :meth:`~railhunt.nonlinear.pointcoefficients.PointCoefficients.rows`, flat, the law evaluating f11 ... at its
+    normal forces N (:func:`railhunt.nonlinear.compiled.at`) in the same call.
+
+    Attributes
+    ----------
+    rows : numpy.ndarray
+        (3 or 4, L): the scaled rows of f11, f22, f23 (and sqrt(f33)) of the L contacts.
+    spin : bool
+        Whether the rows include f33's.
+    """
+
+    rows: np.ndarray
+    spin: bool
+
+    def coefficients(self, N) -> dict:
+        """f11, f22, f23 (and f33) at the normal forces N by name, N.shape each."""
+        shape = N.shape
+        f = compiled().at(self.rows, flat(N, shape), self.spin)
+        out = {"f11": f[0].reshape(shape), "f22": f[1].reshape(shape), "f23": f[2].reshape(shape)}
+        if self.spin:
+            out["f33"] = f[3].reshape(shape)
+        return out
+
+
+def compiled():
+    """:mod:`railhunt.nonlinear.compiled`, imported (with Numba) on first use: the linear analyses never load it."""
+    global _COMPILED
+    if _COMPILED is None:
+        from railhunt.nonlinear import compiled as module
+
+        _COMPILED = module
+    return _COMPILED
+
+
+def flat(a, shape):
+    """``a`` broadcast to ``shape`` as a flat, contiguous, writable float64 array (a view of ``a`` where it is one):
+    the compiled functions' one operand type."""
+    if type(a) is np.ndarray and a.shape == shape and a.dtype is _F8 and a.flags.carray:
+        return a.reshape(-1)
+    return np.array(np.broadcast_to(np.asarray(a, dtype=float), shape), dtype=float).reshape(-1)
+
+
+def operands(*arrays):
+    """The common shape of ``arrays`` and each as :func:`flat` of it (views where the arrays are the kernel's)."""
+    a0 = arrays[0]
+    shape = a0.shape if type(a0) is np.ndarray else np.shape(a0)
+    out = []
+    for a in arrays:  # the kernel's operands: float64 arrays of one shape, contiguous (flags.carray: and writable)
+        if type(a) is not np.ndarray or a.shape != shape or a.dtype is not _F8 or not a.flags.carray:
+            break
+        out.append(a.reshape(-1))
+    else:
+        return shape, out
+    shape = np.broadcast_shapes(*(np.shape(b) for b in arrays))
+    return shape, [flat(a, shape) for a in arrays]
+
+
+def _shaped(a, shape):
+    """A compiled function's flat result at the operands' shape (a NumPy scalar for 0-d operands, as NumPy's
+    arithmetic of 0-d arrays gives)."""
+    return a.reshape(shape) if shape else a[0]
+
+
+def _spin_stiffness(f33) -> bool:
+    return not (isinstance(f33, float) and f33 == 0.0)  # (the paper's law has no spin stiffness: skip it)
 
 
 def kalker_kernel(xi_x, xi_y, phi, f11, f22, f23, f33, lateral_only=False):
@@ -29,15 +115,12 @@ def kalker_kernel(xi_x, xi_y, phi, f11, f22, f23, f33, lateral_only=False):
     Returns
     -------
     Fx, Fy, Mz : numpy.ndarray
+        At the operands' broadcast shape.
     """
-    Fx = -f11 * xi_x
-    Fy = -(f22 * xi_y + f23 * phi)
-    if lateral_only:
-        return Fx, Fy, None
-    Mz = f23 * xi_y
-    if not (isinstance(f33, float) and f33 == 0.0):  # (the paper's law has no spin stiffness: skip it)
-        Mz = Mz - f33 * phi
-    return Fx, Fy, Mz
+    spin = _spin_stiffness(f33)
+    shape, ops = operands(xi_x, xi_y, phi, f11, f22, f23, f33 if spin else xi_x)  # (xi_x: unused)
+    Fx, Fy, Mz = compiled().kalker(*ops[:3], ops[0], *ops[3:], spin, bool(lateral_only), False, NO_ROWS)
+    return _shaped(Fx, shape), _shaped(Fy, shape), (None if lateral_only else _shaped(Mz, shape))
 
 
 #: The scalars of the laws' arithmetic (:func:`law_constants` gives them as arrays of the operands' shape).
@@ -116,14 +199,12 @@ def saturate(Fx, Fy, Mz, N, mu, c=SCALARS):
     Fx, Fy, Mz : numpy.ndarray
         The saturated forces (Fx and Mz None when ``Mz`` is None).
     """
-    limit = mu * N
-    beta = np.hypot(Fx, Fy) / np.where(limit > c["zero"], limit, c["inf"])  # a lifted wheel (N <= 0): no saturation
-    three = c["three"]
-    b = np.minimum(beta, three)
-    reduced = (c["one"] + b * (b * c["ninth_of_third"] - c["third"])) * three / np.maximum(beta, three)
-    if Mz is None:  # (only F_y wanted)
-        return None, Fy * reduced, None
-    return Fx * reduced, Fy * reduced, Mz * reduced
+    lateral_only = Mz is None
+    shape, ops = operands(Fx, Fy, Fy if lateral_only else Mz, N, mu)
+    ox, oy, om = compiled().saturate(*ops, lateral_only)
+    if lateral_only:  # (only F_y wanted)
+        return None, _shaped(oy, shape), None
+    return _shaped(ox, shape), _shaped(oy, shape), _shaped(om, shape)
 
 
 def she_kernel(xi_x, xi_y, phi, N, f11, f22, f23, f33, c, lateral_only=False):
@@ -142,11 +223,12 @@ def she_kernel(xi_x, xi_y, phi, N, f11, f22, f23, f33, c, lateral_only=False):
     -------
     Fx, Fy, Mz : numpy.ndarray
     """
-    if not lateral_only:
-        Fx, Fy, Mz = kalker_kernel(xi_x, xi_y, phi, f11, f22, f23, f33)
-        return saturate(Fx, Fy, Mz, N, c["mu"], c)
-    Fx, Fy, _ = kalker_kernel(xi_x, xi_y, phi, f11, f22, f23, f33, True)
-    return saturate(Fx, Fy, None, N, c["mu"], c)
+    spin = _spin_stiffness(f33)
+    shape, ops = operands(xi_x, xi_y, phi, N, f11, f22, f23, f33 if spin else xi_x, c["mu"])  # (xi_x: unused)
+    ox, oy, om = compiled().she(*ops, spin, bool(lateral_only), False, NO_ROWS)
+    if lateral_only:
+        return None, _shaped(oy, shape), None
+    return _shaped(ox, shape), _shaped(oy, shape), _shaped(om, shape)
 
 
 def polach_kernel(
@@ -186,52 +268,16 @@ def polach_kernel(
     Fx, Fy, Mz : numpy.ndarray
     """
     falling = friction_ratio != 1.0 and friction_decay != 0.0
+    spin = _spin_stiffness(f33)
     spin_formula = creepage is not None
-    gx = f11 * xi_x
-    s_c = None
-    if spin_formula:
-        sy_c, s_c, spin_scale = creepage
-        gy = f22 * xi_y
-    else:
-        num = f23 * phi  # an unloaded wheel (N = 0, so f22 = 0 with the point coefficients) has no spin creepage
-        sy_c = xi_y + np.divide(num, f22, out=np.zeros(np.broadcast(num, f22).shape), where=f22 != 0)
-        gy = f22 * sy_c
-    linear = np.hypot(gx, gy)  # = f s of Polach, f the coefficient along the creepage
-    mu_eff = mu
-    if falling:
-        if s_c is None:
-            s_c = np.hypot(xi_x, sy_c)
-        mu_eff = mu * ((1.0 - friction_ratio) * np.exp(-friction_decay * s_c * float(speed)) + friction_ratio)
-    limit = mu_eff * N
-    # F / (f s) as a function of eps alone, (k_a eps / (1 + (k_a eps)^2) + arctan(k_s eps)) / (2 eps): finite
-    # (its limit (k_a + k_s) / 2) at zero creepage, so no case distinction is needed
-    eps = np.maximum(linear * c["quarter_pi"] / limit, c["tiny"])
-    ke = eps if k_a == 1.0 else k_a * eps
-    scale = (ke / (c["one"] + ke * ke) + np.arctan(eps if k_s == 1.0 else k_s * eps)) / (eps + eps)
-    Fy = scale * gy
-    if spin_formula:
-        Fy = Fy + _polach_spin(spin_scale, phi, limit, f23, c["one"])
-    Fy = -Fy  # -(scale gy + F_spin): the force opposes the creepage
+    parts = creepage if spin_formula else ()
+    shape, ops = operands(xi_x, xi_y, phi, N, f11, f22, f23, f33 if spin else xi_x, mu, *parts)  # (xi_x: unused)
+    if not spin_formula:
+        ops += ops[:3]  # (unused)
+    ox, oy, om = compiled().polach(
+        *ops[:9], float(k_a), float(k_s), spin_formula, *ops[9:], falling, float(friction_ratio),
+        float(friction_decay), float(speed) if falling else 0.0, spin, bool(lateral_only), False, NO_ROWS,
+    )  # fmt: skip
     if lateral_only:
-        return None, Fy, None
-    Fx = -(scale * gx)
-    Mz = f23 * xi_y
-    if not (isinstance(f33, float) and f33 == 0.0):
-        Mz = Mz - np.asarray(f33) * phi
-    return Fx, Fy, Mz * scale
-
-
-def _polach_spin(spin_scale, phi, limit, f23, one=1.0):
-    """Polach's (1999, eq. 12-16) additional lateral force from spin, with the sign reversed, written with
-    f23 = G (ab)^(3/2) c23 and ``spin_scale = s_c 8 / (3 k_M a)`` (:func:`~railhunt.nonlinear.creep.polach_creepage`).
-
-    Polach's ``F_yS = -(9/16) a mu N k_M [eps_M (-d^3/3 + d^2/2 - 1/6) + sqrt((1 - d^2)^3)/3] phi / s_c``,
-    ``d = (eps_M^2 - 1)/(eps_M^2 + 1)``, ``eps_M = 8 f23 s_c / (3 k_M a mu N)``, ``k_M = 1 + 6.3 (1 - exp(-a/b))``,
-    simplifies exactly: with ``w = 1/(1 + eps_M^2)``, ``d = 1 - 2w`` and ``1 - d^2 = 4 eps_M^2 w^2``, the bracket
-    is ``eps_M (2/3) w^2``, so that ``F_yS = -f23 phi / (1 + eps_M^2)^2``: Kalker's linear spin force, reduced as
-    the creepage saturates the contact (no division by s_c; a test checks it against Polach's form). Returns
-    ``-F_yS``.
-    """
-    e = spin_scale * f23 / limit
-    P = one + e * e
-    return (f23 * phi) / (P * P)
+        return None, _shaped(oy, shape), None
+    return _shaped(ox, shape), _shaped(oy, shape), _shaped(om, shape)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from railhunt.nonlinear.creep import LAWS, polach_creepage
-from railhunt.nonlinear.creepkernel import kalker_kernel, law_constants, polach_kernel, she_kernel
+from railhunt.nonlinear.creepkernel import NO_ROWS, AtRows, compiled, law_constants, polach_spin_factor
 
 __all__ = ["LawCall", "KeywordCall", "law_call"]
 
@@ -53,6 +53,7 @@ class LawCall:
         self.friction_ratio = options.get("friction_ratio", 1.0)
         self.friction_decay = options.get("friction_decay", 0.0)
         self.falling = self.friction_ratio != 1.0 and self.friction_decay != 0.0
+        self._spin_factor = None if self.semi_axes is None else polach_spin_factor(self.semi_axes)
 
     def constants(self, shape) -> dict:
         """:func:`~railhunt.nonlinear.creepkernel.law_constants` of this law at ``shape``."""
@@ -62,24 +63,50 @@ class LawCall:
         """What every call at these creepages shares: Polach's creepage (with the semi-axes) and the speed."""
         if self.law != "polach":
             return None
-        creepage = None if self.semi_axes is None else polach_creepage(xi_x, xi_y, phi, self.semi_axes, c)
+        creepage = None
+        if self.semi_axes is not None:
+            a, factor = self._spin_factor
+            creepage = compiled().polach_creepage(xi_x.reshape(-1), xi_y.reshape(-1), phi.reshape(-1), a, factor)
         speed = float(np.mean(v)) if self.friction_ratio != 1.0 else None
         return creepage, speed
 
     def __call__(self, xi_x, xi_y, phi, N, co, c, prepared, lateral_only):
-        """(Fx, Fy, Mz) at the normal forces N and coefficients ``co`` (f11, f22, f23, f33 by name); with
-        ``lateral_only`` Fx and Mz may be None."""
-        f23, f33 = co.get("f23", 0.0), co.get("f33", 0.0)
+        """(Fx, Fy, Mz) at the normal forces N and coefficients ``co`` (f11, f22, f23, f33 by name, or
+        :class:`~railhunt.nonlinear.creepkernel.AtRows`: at N); with ``lateral_only`` Fx and Mz may be None.
+
+        The kernel's operands (float64 arrays of one shape, contiguous) go to the compiled law flat, without checks."""
+        shape = xi_x.shape
+        x, y, p, n = xi_x.reshape(-1), xi_y.reshape(-1), phi.reshape(-1), N.reshape(-1)
+        if type(co) is AtRows:
+            point, rw, spin = True, co.rows, co.spin
+            f11 = f22 = f23 = f33 = x  # (unused)
+        else:
+            point, rw = False, NO_ROWS
+            f11, f22 = co["f11"].reshape(-1), co["f22"].reshape(-1)
+            f23 = co["f23"].reshape(-1) if "f23" in co else np.zeros(x.size)
+            spin = "f33" in co
+            f33 = co["f33"].reshape(-1) if spin else x
+        mu = c["mu"].reshape(-1)
+        cm = compiled()
         if self.law == "polach":
             creepage, speed = prepared
-            mu = self.mu if self.falling else c["mu"]
-            return polach_kernel(
-                xi_x, xi_y, phi, N, co["f11"], co["f22"], f23, f33, mu, self.k_a, self.k_s, creepage,
-                self.friction_ratio, self.friction_decay, speed, lateral_only, c,
+            if creepage is None:
+                creepage = (x, x, x)  # (unused)
+            falling = self.falling
+            Fx, Fy, Mz = cm.polach(
+                x, y, p, n, f11, f22, f23, f33, mu, float(self.k_a), float(self.k_s), self.semi_axes is not None,
+                *creepage, falling, float(self.friction_ratio), float(self.friction_decay),
+                speed if falling else 0.0, spin, lateral_only, point, rw,
             )  # fmt: skip
-        if self.law == "she":
-            return she_kernel(xi_x, xi_y, phi, N, co["f11"], co["f22"], f23, f33, c, lateral_only)
-        return kalker_kernel(xi_x, xi_y, phi, co["f11"], co["f22"], f23, f33, lateral_only)
+        elif self.law == "she":
+            Fx, Fy, Mz = cm.she(x, y, p, n, f11, f22, f23, f33, mu, spin, lateral_only, point, rw)
+        else:
+            Fx, Fy, Mz = cm.kalker(x, y, p, n, f11, f22, f23, f33, spin, lateral_only, point, rw)
+            if lateral_only:
+                return Fx.reshape(shape), Fy.reshape(shape), None
+        if lateral_only:
+            return None, Fy.reshape(shape), None
+        return Fx.reshape(shape), Fy.reshape(shape), Mz.reshape(shape)
 
 
 class KeywordCall:
@@ -121,6 +148,8 @@ class KeywordCall:
 
     def __call__(self, xi_x, xi_y, phi, N, co, c, prepared, lateral_only):
         """(Fx, Fy, Mz) by the law's keywords (Polach's Fx and Mz None with ``lateral_only``)."""
+        if type(co) is AtRows:
+            co = co.coefficients(N)
         return self._fn(xi_x, xi_y, phi, N, **co, **prepared[1 if lateral_only else 0])
 
 

@@ -27,6 +27,7 @@ import numpy as np
 
 from railhunt.errors import RailhuntError
 from railhunt.nonlinear.contactgeometry import Geometry
+from railhunt.nonlinear.creepkernel import AtRows, compiled
 
 __all__ = ["COEFFICIENT_MODES", "PointCoefficients", "varies", "point_coefficients", "contact_coefficients"]
 
@@ -76,8 +77,7 @@ class PointCoefficients:
     spin: bool
 
     def __post_init__(self):
-        s, nw = self.scales, self.scales.shape[-1]
-        object.__setattr__(self, "_by_ndim", {d: s.reshape((4, 2) + (1,) * (d - 1) + (nw,)) for d in range(1, 4)})
+        object.__setattr__(self, "_scales", np.ascontiguousarray(self.scales, dtype=float))
 
     def rows(self, kc, ndim: int) -> np.ndarray:
         """The geometry's creep rows ``kc`` (8, ...) times the factors: (4 or 3, 2, ...) for f11, f22, f23, sqrt(f33).
@@ -85,7 +85,7 @@ class PointCoefficients:
         Parameters
         ----------
         kc : numpy.ndarray
-            :meth:`Geometry.creeps` at u of ``ndim`` dimensions.
+            :meth:`Geometry.creeps` at u of ``ndim`` dimensions, the wheelset last.
         ndim : int
             Dimensions of u (1: one state, 2: a batch).
 
@@ -94,11 +94,10 @@ class PointCoefficients:
         numpy.ndarray
             The scaled rows (without sqrt(f33) where no f33 is nonzero).
         """
-        s = self._by_ndim[ndim]
-        kc = kc.reshape((4, 2) + kc.shape[1:])
-        if self.spin:
-            return s * kc
-        return s[:3] * kc[:3]
+        K = 4 if self.spin else 3
+        shape = kc.shape[1:]
+        kc = np.ascontiguousarray(kc, dtype=float).reshape(8, -1)
+        return compiled().rows(kc, self._scales, K).reshape((K, 2) + shape)
 
     def at(self, rows, N, zero=0.0) -> dict:
         """f11, f22, f23 (and f33) at the contact point and normal forces ``N``; ``rows`` from :meth:`rows`.
@@ -110,19 +109,18 @@ class PointCoefficients:
         N : numpy.ndarray
             Normal forces (2, ...), N.
         zero : float or numpy.ndarray, optional
-            0.0, or zeros of N's shape (the same numbers, a cheaper NumPy call).
+            Unused (the zero of the lifted wheel's clamp; kept for the callers).
 
         Returns
         -------
         dict
             The creep law's coefficients, N, N m and N m^2.
         """
-        n13 = np.cbrt(np.maximum(N, zero))  # a lifted wheel has no ellipse
-        f = rows * (n13 * n13)  # f11, f22 ~ N^(2/3); f23 ~ N; sqrt(f33) ~ N^(2/3)
-        out = {"f11": f[0], "f22": f[1], "f23": f[2] * n13}
-        if self.spin:
-            out["f33"] = f[3] * f[3]
-        return out
+        return self.bind(rows).coefficients(N)
+
+    def bind(self, rows) -> AtRows:
+        """The rows of :meth:`rows` as the laws' call takes them (the coefficients at its normal forces)."""
+        return AtRows(rows.reshape(rows.shape[0], -1), self.spin)
 
 
 def point_coefficients(mode: str, geometry: Geometry, coefficients: dict, N0) -> PointCoefficients:

@@ -277,9 +277,7 @@ class WheelRail:
         k = self._constants(u2.shape)
         # r_L, r_R, r_L; delta_L, delta_R, delta_L; e_L, e_R, e_L, d roll / du twice; creep rows: the own wheel's
         # quantities rows 0-1, the other wheel's rows 1-2 (contiguous slices, no copies)
-        g, extra, kc = self.geometry.wheels(u)
-        d3 = g[3:]
-        c3, s3 = np.cos(d3), np.sin(d3)
+        g, extra, kc, c3, s3 = self.geometry.wheels_trig(u)  # and cos, sin of delta_L, delta_R, delta_L
         r, c, sn = g[:2], c3[:2], s3[:2]
         if extra is None:
             e_c = e_o = k["e"]
@@ -292,8 +290,7 @@ class WheelRail:
         N = Q / c  # the first guess: the static load along each normal
         vary = self._vary
         if vary:
-            sk = self._point.rows(kc, u.ndim)
-            coefficients = self._point.at(sk, N, k["zero"])
+            coefficients = self._point.bind(self._point.rows(kc, u.ndim))  # (the law takes them at its N)
         else:
             coefficients = k["coefficients"]
         again = vary or self.law != "linear"  # the law depends on N: through the coefficients or the saturation
@@ -304,8 +301,6 @@ class WheelRail:
             sF = side3 * Fy.take(_LEFT_AGAIN, axis=0)  # side times F_y of the left, right, left wheel
             N = normal_force(Q, sF[:2], sF[1:], r, g[1:3], c, sn, c3[1:], s3[1:], e_c, e_o)
             if again:  # the law sees the normal forces it is combined with: |F| <= mu N holds
-                if vary:
-                    coefficients = self._point.at(sk, N, k["zero"])
                 Fx, Fy, Mz = call(xi_x, xi_y, phi, N, coefficients, lc, prepared, False)
         side_force, yaw_moment = contact_forces(k["side"], N, Fx, Fy, Mz, c, sn, e_c)
         if self.flange == "spring":
