@@ -41,8 +41,14 @@ def kernel_parts(veh, x, v: float, timer) -> list[tuple[str, float, int]]:
     if wr._vary:
         parts.append(("the coefficient table's rows", lambda: wr._point.rows(kc, u.ndim), 1))
         coefficients = wr._point.bind(wr._point.rows(kc, u.ndim))  # (the law evaluates them at its N)
-    prepared = call.prepare(xi_x, xi_y, phi, lc, v)
-    parts.append(("the law's part independent of N", lambda: call.prepare(xi_x, xi_y, phi, lc, v), 1))
+    prepared = call.prepare(xi_x, xi_y, phi, lc, v, coefficients)
+    parts.append(
+        (
+            "the law's operands packed, its part independent of N",
+            lambda: call.prepare(xi_x, xi_y, phi, lc, v, coefficients),
+            1,
+        )
+    )
 
     def law(lateral_only):
         return lambda: call(xi_x, xi_y, phi, N, coefficients, lc, prepared, lateral_only)

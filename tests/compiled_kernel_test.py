@@ -108,10 +108,11 @@ def test_the_same_numbers_whatever_the_shape_and_layout(law, options):
         assert all(np.array_equal(r[idx], o) for r, o in zip(ref, one))
     ints = creep.creep_forces(law, 1, 0, 0, 50000, **F, **options)  # integers are converted
     assert all(np.array_equal(a, b) for a, b in zip(ints, creep.creep_forces(law, 1.0, 0.0, 0.0, 5e4, **F, **options)))
-    c = compiled()
-    for name in ("kalker", "she", "polach", "polach_creepage"):
-        fn = getattr(c, name)
-        assert len(fn.signatures) <= 1, (name, fn.signatures)
+    from numba.core.registry import CPUDispatcher
+
+    for name, fn in vars(compiled()).items():  # (whatever ran before in this process: vehicles, laws, geometry)
+        if isinstance(fn, CPUDispatcher):
+            assert len(fn.signatures) <= 1, (name, fn.signatures)
 
 
 def test_numba_is_not_loaded_by_the_linear_path():

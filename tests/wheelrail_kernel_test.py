@@ -170,7 +170,7 @@ def test_the_kernels_bound_law_call_is_the_law_called_by_its_keywords(law, optio
     call = law_call(law, options, 0.3)
     assert isinstance(call, LawCall)
     c = call.constants(shape)
-    prepared = call.prepare(xi_x, xi_y, phi, c, v)
+    prepared = call.prepare(xi_x, xi_y, phi, c, v, co)
     kw = {"speed": v} if options.get("friction_ratio", 1.0) != 1.0 else {}
     expected = LAWS[law](xi_x, xi_y, phi, N, **co, **options, mu=0.3, **kw)
     got = call(xi_x, xi_y, phi, N, co, c, prepared, False)

@@ -339,3 +339,41 @@ def conical(u, r0, gamma, slope, trig):
             out[6, i], out[7, i], out[8, i] = c, cr, c
             out[9, i], out[10, i], out[11, i] = sn, sr, sn
     return out
+
+
+# ---- the kernel's entries: the operands shared by a law's calls at one state packed once ---------------------------
+
+
+@_compiled
+def pack(xi_x, xi_y, phi, f11, f22, f23, f33, mu, spin_formula, a, factor):
+    """The operands of a law's calls at these creepages, (11, L): xi_x, xi_y, phi, f11, f22, f23, f33, mu and, with
+    Polach's ``spin_formula``, :func:`polach_creepage`'s (sy_c, s_c, spin_scale) at a and ``factor`` (else zeros)."""
+    L = xi_x.size
+    P = np.zeros((11, L))
+    P[0], P[1], P[2], P[3], P[4], P[5], P[6], P[7] = xi_x, xi_y, phi, f11, f22, f23, f33, mu
+    if spin_formula:
+        sy, sc, ss = polach_creepage(xi_x, xi_y, phi, a, factor)
+        P[8], P[9], P[10] = sy, sc, ss
+    return P
+
+
+@_compiled
+def polach_packed(P, N, rw, k_a, k_s, spin_formula, falling, friction_ratio, friction_decay, speed, spin_stiffness,
+                  lateral_only, point):  # fmt: skip
+    """:func:`polach` of the operands :func:`pack` packed."""
+    return polach(
+        P[0], P[1], P[2], N, P[3], P[4], P[5], P[6], P[7], k_a, k_s, spin_formula, P[8], P[9], P[10], falling,
+        friction_ratio, friction_decay, speed, spin_stiffness, lateral_only, point, rw,
+    )  # fmt: skip
+
+
+@_compiled
+def she_packed(P, N, rw, spin_stiffness, lateral_only, point):
+    """:func:`she` of the operands :func:`pack` packed."""
+    return she(P[0], P[1], P[2], N, P[3], P[4], P[5], P[6], P[7], spin_stiffness, lateral_only, point, rw)
+
+
+@_compiled
+def kalker_packed(P, N, rw, spin_stiffness, lateral_only, point):
+    """:func:`kalker` of the operands :func:`pack` packed."""
+    return kalker(P[0], P[1], P[2], N, P[3], P[4], P[5], P[6], spin_stiffness, lateral_only, point, rw)

@@ -59,24 +59,11 @@ class LawCall:
         """:func:`~railhunt.nonlinear.creepkernel.law_constants` of this law at ``shape``."""
         return law_constants(shape, self.mu, self.semi_axes)
 
-    def prepare(self, xi_x, xi_y, phi, c, v):
-        """What every call at these creepages shares: Polach's creepage (with the semi-axes) and the speed."""
-        if self.law != "polach":
-            return None
-        creepage = None
-        if self.semi_axes is not None:
-            a, factor = self._spin_factor
-            creepage = compiled().polach_creepage(xi_x.reshape(-1), xi_y.reshape(-1), phi.reshape(-1), a, factor)
-        speed = float(np.mean(v)) if self.friction_ratio != 1.0 else None
-        return creepage, speed
-
-    def __call__(self, xi_x, xi_y, phi, N, co, c, prepared, lateral_only):
-        """(Fx, Fy, Mz) at the normal forces N and coefficients ``co`` (f11, f22, f23, f33 by name, or
-        :class:`~railhunt.nonlinear.creepkernel.AtRows`: at N); with ``lateral_only`` Fx and Mz may be None.
-
-        The kernel's operands (float64 arrays of one shape, contiguous) go to the compiled law flat, without checks."""
+    def prepare(self, xi_x, xi_y, phi, c, v, co):
+        """What every call at these creepages and coefficients ``co`` shares, packed once (compiled ``pack``): the
+        operands, Polach's creepage (with the semi-axes), the speed, the coefficients' rows at the contact point."""
         shape = xi_x.shape
-        x, y, p, n = xi_x.reshape(-1), xi_y.reshape(-1), phi.reshape(-1), N.reshape(-1)
+        x = xi_x.reshape(-1)
         if type(co) is AtRows:
             point, rw, spin = True, co.rows, co.spin
             f11 = f22 = f23 = f33 = x  # (unused)
@@ -86,22 +73,30 @@ class LawCall:
             f23 = co["f23"].reshape(-1) if "f23" in co else np.zeros(x.size)
             spin = "f33" in co
             f33 = co["f33"].reshape(-1) if spin else x
-        mu = c["mu"].reshape(-1)
+        semi = self.semi_axes is not None
+        a, factor = self._spin_factor if semi else (0.0, 0.0)
+        P = compiled().pack(x, xi_y.reshape(-1), phi.reshape(-1), f11, f22, f23, f33, c["mu"].reshape(-1), semi, a,
+                            factor)  # fmt: skip
+        speed = float(np.mean(v)) if self.falling else 0.0
+        return shape, P, rw, point, spin, speed
+
+    def __call__(self, xi_x, xi_y, phi, N, co, c, prepared, lateral_only):
+        """(Fx, Fy, Mz) at the normal forces N, the creepages and coefficients ``co`` (f11, f22, f23, f33 by name, or
+        :class:`~railhunt.nonlinear.creepkernel.AtRows`: at N) that :meth:`prepare` packed in ``prepared``; with
+        ``lateral_only`` Fx and Mz may be None. The kernel's operands (float64 arrays of one shape, contiguous) go to
+        the compiled law flat, without checks."""
+        shape, P, rw, point, spin, speed = prepared
+        n = N.reshape(-1)
         cm = compiled()
         if self.law == "polach":
-            creepage, speed = prepared
-            if creepage is None:
-                creepage = (x, x, x)  # (unused)
-            falling = self.falling
-            Fx, Fy, Mz = cm.polach(
-                x, y, p, n, f11, f22, f23, f33, mu, float(self.k_a), float(self.k_s), self.semi_axes is not None,
-                *creepage, falling, float(self.friction_ratio), float(self.friction_decay),
-                speed if falling else 0.0, spin, lateral_only, point, rw,
+            Fx, Fy, Mz = cm.polach_packed(
+                P, n, rw, float(self.k_a), float(self.k_s), self.semi_axes is not None, self.falling,
+                float(self.friction_ratio), float(self.friction_decay), speed, spin, lateral_only, point,
             )  # fmt: skip
         elif self.law == "she":
-            Fx, Fy, Mz = cm.she(x, y, p, n, f11, f22, f23, f33, mu, spin, lateral_only, point, rw)
+            Fx, Fy, Mz = cm.she_packed(P, n, rw, spin, lateral_only, point)
         else:
-            Fx, Fy, Mz = cm.kalker(x, y, p, n, f11, f22, f23, f33, spin, lateral_only, point, rw)
+            Fx, Fy, Mz = cm.kalker_packed(P, n, rw, spin, lateral_only, point)
             if lateral_only:
                 return Fx.reshape(shape), Fy.reshape(shape), None
         if lateral_only:
@@ -136,7 +131,7 @@ class KeywordCall:
         """None: the keyword call takes the laws' scalars."""
         return None
 
-    def prepare(self, xi_x, xi_y, phi, c, v):
+    def prepare(self, xi_x, xi_y, phi, c, v, co=None):
         """The options of every call at these creepages (Polach's creepage and the speed) and of the first."""
         opts = self._options
         if self.law != "polach":

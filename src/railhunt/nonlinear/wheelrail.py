@@ -294,7 +294,7 @@ class WheelRail:
         else:
             coefficients = k["coefficients"]
         again = vary or self.law != "linear"  # the law depends on N: through the coefficients or the saturation
-        prepared = call.prepare(xi_x, xi_y, phi, lc, v)  # (Polach's N-independent part once)
+        prepared = call.prepare(xi_x, xi_y, phi, lc, v, coefficients)  # (the operands, Polach's N-free part: once)
         Fx, Fy, Mz = call(xi_x, xi_y, phi, N, coefficients, lc, prepared, again)  # again: the balance needs F_y only
         side3 = k["side3"]
         for _ in range(int(self.normal_iterations) if again else 1):
