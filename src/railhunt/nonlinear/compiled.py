@@ -35,6 +35,26 @@ def _compiled(fn):
         return njit(error_model="numpy")(fn)
 
 
+_FORMULATIONS: dict = {}
+
+
+def formulation(fns) -> tuple:
+    """The generated wheel-rail functions ``fns`` (``wheelrail_creepages``, ``wheelrail_normal_force``,
+    ``wheelrail_forces`` of a generated module) compiled as they are, element-wise NumPy expressions: the same
+    operations in the same order, so the same numbers as the module's NumPy calls give.
+
+    Numba caches each function's machine code beside its generated module (as :func:`_compiled`), keyed by that
+    file: a model regenerated after an edit is compiled again. One compiled tuple per tuple of functions, shared
+    by every vehicle of the model in the process.
+    """
+    key = tuple(fns)
+    out = _FORMULATIONS.get(key)
+    if out is None:
+        out = tuple(_compiled(fn) for fn in key)
+        _FORMULATIONS[key] = out
+    return out
+
+
 #: The C library's cube root, as NumPy's ``np.cbrt`` calls it (Numba's own np.cbrt is a power under fast-math).
 _cbrt = types.ExternalFunction("cbrt", types.float64(types.float64))
 

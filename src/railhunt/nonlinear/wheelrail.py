@@ -39,6 +39,7 @@ import numpy as np
 from railhunt.errors import RailhuntError
 from railhunt.nonlinear.contactgeometry import Geometry, conical_geometry, table_geometry
 from railhunt.nonlinear.creep import LAWS
+from railhunt.nonlinear.creepkernel import compiled
 from railhunt.nonlinear.lawcall import law_call
 from railhunt.nonlinear.pointcoefficients import (
     COEFFICIENT_MODES,
@@ -200,6 +201,8 @@ class WheelRail:
             del law_coefficients["f33"]  # the laws skip a spin stiffness of 0.0
         object.__setattr__(self, "_law_coefficients", law_coefficients)
         object.__setattr__(self, "_call", law_call(self.law, self.law_options, self.mu))
+        # the generated functions compiled as they are (railhunt.nonlinear.compiled.formulation)
+        object.__setattr__(self, "_formulation", compiled().formulation(self.formulation))
         object.__setattr__(self, "_constants_by_shape", {})
         object.__setattr__(self, "_perturbed", [None])  # the last perturbations of state_forces, gathered
         self._setup_coefficients()
@@ -265,7 +268,7 @@ class WheelRail:
             v = np.asarray(v, dtype=float)
             if v.ndim:
                 v = v[..., None]
-        creepages, normal_force, contact_forces = self.formulation
+        creepages, normal_force, contact_forces = self._formulation
         y, psi, yd, psid = w
         if eta_w is None:
             u2 = y
