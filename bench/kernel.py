@@ -2,8 +2,8 @@
 
 ``bench_vehicle`` prints these rows below the right-hand side: where the time of one right-hand side goes. Each part
 is called with the arguments the kernel (``railhunt.nonlinear.wheelrail.WheelRail._kernel``) gives it at the bench's
-state; the parts run on arrays of the eight contact points (four wheelsets, two wheels), so their time is NumPy's
-per-call overhead more than their arithmetic.
+state; the parts run on arrays of the eight contact points (four wheelsets, two wheels), compiled by Numba
+(:mod:`railhunt.nonlinear.compiled`), so their time is the calls' overhead more than their arithmetic.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ def kernel_parts(veh, x, v: float, timer) -> list[tuple[str, float, int]]:
     the same operations). Not timed here, and so in the rest: the track inputs' gather (the bench's are zero).
     """
     wr = veh.wheelrail
-    creepages, normal_force, contact_forces = wr.formulation
+    creepages, normal_force, contact_forces = wr._formulation  # (compiled, as the kernel calls them)
     w = wr._gather(x, wr._xidx, 4)
     y, psi, yd, psid = w
     u = y[0]

@@ -141,3 +141,57 @@ def test_numba_is_not_loaded_by_the_linear_path():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip().splitlines()[-1] == "False"
+
+
+def _generated_modules():
+    import importlib
+    from pathlib import Path
+
+    import railhunt.generated as gen
+
+    names = sorted(p.stem for p in Path(gen.__file__).parent.glob("*.py") if p.stem != "__init__")
+    mods = [importlib.import_module(f"railhunt.generated.{n}") for n in names]
+    return [m for m in mods if hasattr(m, "wheelrail_forces")]
+
+
+@pytest.mark.parametrize("ndim", [2, 3])
+def test_the_compiled_formulation_is_the_generated_numpy(ndim):
+    """Every shipped model's wheel-rail functions compiled (compiled.formulation) give the bits their NumPy
+    expressions give, on the kernel's operand shapes (one state (2, wheelsets), a batch (2, rows, wheelsets)), with
+    the speed a float or one per row; and the kernel calls the compiled ones."""
+    from railhunt.nonlinear.vehicle import vehicle
+
+    rng = np.random.default_rng(7)
+    shape = (2, 5, 4)[:ndim] if ndim == 3 else (2, 4)
+    side = np.broadcast_to(np.array([1.0, -1.0]).reshape((2,) + (1,) * (ndim - 1)), shape).copy()
+
+    def arr(lo, hi):
+        return rng.uniform(lo, hi, shape)
+
+    mods = _generated_modules()
+    assert len(mods) >= 9
+    for mod in mods:
+        fns = (mod.wheelrail_creepages, mod.wheelrail_normal_force, mod.wheelrail_forces)
+        cre, nf, fo = compiled().formulation(fns)
+        assert compiled().formulation(fns)[0] is cre  # one compiled tuple per model in a process
+        d = arr(-0.9, 0.9)
+        c, s = np.cos(d), np.sin(d)
+        r, e = arr(0.42, 0.48), arr(0.7, 0.8)
+        speeds = [27.5] + ([arr(5.0, 60.0)[:1, :, :1].reshape(5, 1)] if ndim == 3 else [])
+        for v in speeds:
+            args = (side, v, arr(-1, 1), arr(-0.01, 0.01), arr(-1, 1), arr(-1e-3, 1e-3), r, c, s, e, arr(0.45, 0.46),
+                    arr(0, 1))  # fmt: skip
+            for got, ref in zip(cre(*args), fns[0](*args)):
+                assert np.array_equal(got, ref), mod.__name__
+        args = (arr(4e4, 6e4), arr(-2e4, 2e4), arr(-2e4, 2e4), r, r[::-1].copy(), c, s, c[::-1].copy(), s[::-1].copy(), e,
+                e[::-1].copy())  # fmt: skip
+        for got, ref in zip(nf(*args), fns[1](*args)):
+            assert np.array_equal(got, ref), mod.__name__
+        args = (side, arr(0, 6e4), arr(-1e4, 1e4), arr(-1e4, 1e4), arr(-50, 50), c, s, e)
+        for got, ref in zip(fo(*args), fns[2](*args)):
+            assert np.array_equal(got, ref), mod.__name__
+    import railhunt
+
+    model = railhunt.load_model("coach17")
+    wr = vehicle(model, model.parameters()).wheelrail
+    assert [f.py_func for f in wr._formulation] == list(wr.formulation)
