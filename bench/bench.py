@@ -136,6 +136,7 @@ def main() -> int:
     t_c = again()  # and the eigenvalues-only solve beside it, the comfort rows' second unit
     bench_comfort(model, params, system, t_c, median_time(lambda: np.linalg.eigvals(system.state_matrix(v)), number=50))
     bench_nonlinear(model, params, again())
+    bench_compile()
     bench_contact(again())
     bench_curving(model, params, again())
     if not quick:  # path following against the stepped continuation on S1002/60E1, a few minutes
@@ -255,6 +256,40 @@ def bench_nonlinear(model, params, t_eig) -> None:
     res = continuation(veh_c, 5.0, 40.0, 35.0 / 19, refine=0, window=1.5, max_windows=4, tol=0.03)
     t_c = time.perf_counter() - t0
     print(f"  continuation, 20 speeds (conical, SHE, spring)    {t_c:8.3f} s   fold {res.nonlinear_critical_speed}")
+
+
+_COMPILE_RUN = """
+import time
+t0 = time.perf_counter()
+import railhunt
+from railhunt.contact.geometry import contact_table
+from railhunt.nonlinear.vehicle import vehicle
+m = railhunt.load_model("coach17")
+table = contact_table("S1002", "60E1", inclination=1 / 40)
+t1 = time.perf_counter()
+veh = vehicle(m, m.parameters(), contact=table, creep="polach", flange="geometry")
+x = [0.0] * veh.n_states
+import numpy as np
+veh.linearise(np.array(x), None, 30.0)
+print(time.perf_counter() - t1)
+"""
+
+
+def bench_compile() -> None:
+    """The nonlinear kernel's compilation (Numba, railhunt.nonlinear.compiled) in a fresh process: the bench's Polach
+    vehicle built and linearised once with an empty cache (the first nonlinear run after an install), then again
+    with that cache (every later run), wall seconds after the model and the table are loaded."""
+    import subprocess
+
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        run = [sys.executable, "-c", _COMPILE_RUN]
+        cold = float(subprocess.run(run, capture_output=True, text=True, check=True, env=env).stdout)
+        warm = min(
+            float(subprocess.run(run, capture_output=True, text=True, check=True, env=env).stdout) for _ in range(3)
+        )
+    print(f"  the kernel compiled, empty cache (a first run)      {cold:8.3f} s   (vehicle() and one linearisation)")
+    print(f"  the same, the compiled kernel cached (later runs)   {warm:8.3f} s")
 
 
 def bench_curving(model, params, t_eig) -> None:

@@ -183,8 +183,8 @@ def test_the_compiled_formulation_is_the_generated_numpy(ndim):
                     arr(0, 1))  # fmt: skip
             for got, ref in zip(cre(*args), fns[0](*args)):
                 assert np.array_equal(got, ref), mod.__name__
-        args = (arr(4e4, 6e4), arr(-2e4, 2e4), arr(-2e4, 2e4), r, r[::-1].copy(), c, s, c[::-1].copy(), s[::-1].copy(), e,
-                e[::-1].copy())  # fmt: skip
+        flip = [a[::-1].copy() for a in (r, c, s, e)]  # the other wheel's
+        args = (arr(4e4, 6e4), arr(-2e4, 2e4), arr(-2e4, 2e4), r, flip[0], c, s, flip[1], flip[2], e, flip[3])
         for got, ref in zip(nf(*args), fns[1](*args)):
             assert np.array_equal(got, ref), mod.__name__
         args = (side, arr(0, 6e4), arr(-1e4, 1e4), arr(-1e4, 1e4), arr(-50, 50), c, s, e)
