@@ -154,11 +154,26 @@ def _generated_modules():
     return [m for m in mods if hasattr(m, "wheelrail_forces")]
 
 
+#: A speed whose reciprocal the C library's pow rounds the other way (pow(v, -1.0) is within 0.52 ulp, 1/v within 0.5).
+ODD_SPEED = 29.892562756055447
+
+
+def test_the_compiled_power_of_a_float_is_the_array_arithmetics():
+    """x ** -1.0 of a float is the correctly rounded 1/x compiled, as NumPy's array arithmetic gives it; Python's (and
+    NumPy's scalar) power calls the C library's pow, which differs at some x (one speed in about 1400 here)."""
+    from numba import njit
+
+    power = njit(lambda x: x ** (-1.0))
+    assert power(ODD_SPEED) == 1.0 / ODD_SPEED == float(np.asarray(ODD_SPEED) ** (-1.0))
+    assert ODD_SPEED ** (-1.0) != 1.0 / ODD_SPEED
+
+
 @pytest.mark.parametrize("ndim", [2, 3])
 def test_the_compiled_formulation_is_the_generated_numpy(ndim):
     """Every shipped model's wheel-rail functions compiled (compiled.formulation) give the bits their NumPy
-    expressions give, on the kernel's operand shapes (one state (2, wheelsets), a batch (2, rows, wheelsets)), with
-    the speed a float or one per row; and the kernel calls the compiled ones."""
+    expressions give on arrays, on the kernel's operand shapes (one state (2, wheelsets), a batch (2, rows,
+    wheelsets)), with the speed a float (compared with NumPy's arithmetic of it as a 0-d array) or one per row; and
+    the kernel calls the compiled ones."""
     from railhunt.nonlinear.vehicle import vehicle
 
     rng = np.random.default_rng(7)
@@ -177,12 +192,14 @@ def test_the_compiled_formulation_is_the_generated_numpy(ndim):
         d = arr(-0.9, 0.9)
         c, s = np.cos(d), np.sin(d)
         r, e = arr(0.42, 0.48), arr(0.7, 0.8)
-        speeds = [27.5] + ([arr(5.0, 60.0)[:1, :, :1].reshape(5, 1)] if ndim == 3 else [])
+        speeds = [27.5, ODD_SPEED] + ([arr(5.0, 60.0)[:1, :, :1].reshape(5, 1)] if ndim == 3 else [])
         for v in speeds:
-            args = (side, v, arr(-1, 1), arr(-0.01, 0.01), arr(-1, 1), arr(-1e-3, 1e-3), r, c, s, e, arr(0.45, 0.46),
-                    arr(0, 1))  # fmt: skip
-            for got, ref in zip(cre(*args), fns[0](*args)):
-                assert np.array_equal(got, ref), mod.__name__
+            args = [side, v, arr(-1, 1), arr(-0.01, 0.01), arr(-1, 1), arr(-1e-3, 1e-3), r, c, s, e, arr(0.45, 0.46),
+                    arr(0, 1)]  # fmt: skip
+            got = cre(*args)
+            args[1] = np.asarray(v)  # NumPy's array arithmetic (a float's power is the C library's pow)
+            for g, ref in zip(got, fns[0](*args)):
+                assert np.array_equal(g, ref), mod.__name__
         flip = [a[::-1].copy() for a in (r, c, s, e)]  # the other wheel's
         args = (arr(4e4, 6e4), arr(-2e4, 2e4), arr(-2e4, 2e4), r, flip[0], c, s, flip[1], flip[2], e, flip[3])
         for got, ref in zip(nf(*args), fns[1](*args)):

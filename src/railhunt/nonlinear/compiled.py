@@ -41,7 +41,11 @@ _FORMULATIONS: dict = {}
 def formulation(fns) -> tuple:
     """The generated wheel-rail functions ``fns`` (``wheelrail_creepages``, ``wheelrail_normal_force``,
     ``wheelrail_forces`` of a generated module) compiled as they are, element-wise NumPy expressions: the same
-    operations in the same order, so the same numbers as the module's NumPy calls give.
+    operations in the same order, so the same numbers as the module's NumPy calls give on arrays. One difference
+    from NumPy called with a float: there ``v ** -1.0`` is the C library's ``pow`` (within 0.52 ulp), compiled (as
+    on NumPy arrays) it is the correctly rounded ``1 / v``; so a right-hand side at one speed in about 1400 differs
+    from the NumPy kernel's in its last bits, and now agrees with the linearisation's (which passes its speeds as
+    an array).
 
     Numba caches each function's machine code beside its generated module (as :func:`_compiled`), keyed by that
     file: a model regenerated after an edit is compiled again. One compiled tuple per tuple of functions, shared
