@@ -212,3 +212,30 @@ def test_the_compiled_formulation_is_the_generated_numpy(ndim):
     model = railhunt.load_model("coach17")
     wr = vehicle(model, model.parameters()).wheelrail
     assert [f.py_func for f in wr._formulation] == list(wr.formulation)
+
+
+def test_a_model_loaded_from_its_path_runs_nonlinear_in_every_process(tmp_path):
+    """A generated module loaded by path is not importable by its name, so Numba's cache could not load its functions
+    again (a second process failed): its formulation, the shipped one's code, runs as coach17's compiled functions,
+    in a first and a second process alike, and nothing is written beside the user's file."""
+    import shutil
+    from pathlib import Path
+
+    import railhunt.generated as gen
+
+    shutil.copy(Path(gen.__file__).parent / "wheelset.py", tmp_path / "mine.py")
+    code = (
+        "import sys, numpy as np, railhunt\n"
+        "from railhunt.nonlinear.vehicle import vehicle\n"
+        "m = railhunt.load_model(sys.argv[1])\n"
+        "veh = vehicle(m, m.parameters())\n"
+        "x = np.zeros(veh.n_states); x[0] = 1e-3\n"
+        "ref = vehicle(railhunt.load_model('wheelset'), m.parameters())\n"
+        "assert np.array_equal(veh.rhs(x, None, 30.0), ref.rhs(x, None, 30.0))\n"
+        "print(sorted({f.py_func.__module__ for f in veh.wheelrail._formulation}))\n"
+    )
+    for _ in range(2):
+        run = subprocess.run([sys.executable, "-c", code, str(tmp_path / "mine.py")], capture_output=True, text=True)
+        assert run.returncode == 0, run.stderr
+        assert run.stdout.split() == ["['railhunt.generated.coach17']"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.py"]

@@ -19,6 +19,7 @@ as Python its bytecode), or where that is not writable, in its user cache direct
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 from numba import njit, types
@@ -48,15 +49,44 @@ def formulation(fns) -> tuple:
     an array).
 
     Numba caches each function's machine code beside its generated module (as :func:`_compiled`), keyed by that
-    file: a model regenerated after an edit is compiled again. One compiled tuple per tuple of functions, shared
-    by every vehicle of the model in the process.
+    file: a model regenerated after an edit is compiled again. A module loaded from its path
+    (``load_model("my_models/wagon.py")``) is not importable by its name, and Numba's cache cannot load its
+    functions again (it looks for the module by name). Where such a function's code is the shipped coach17's (the
+    derivation emits the same formulation into every module), coach17's compiled function serves; otherwise it is
+    compiled in each process (a few seconds each). Nothing is written beside the user's file. One compiled tuple
+    per tuple of functions, shared by every vehicle of the model in the process.
     """
     key = tuple(fns)
     out = _FORMULATIONS.get(key)
     if out is None:
-        out = tuple(_compiled(fn) for fn in key)
+        out = tuple(_compiled_function(fn) for fn in key)
         _FORMULATIONS[key] = out
     return out
+
+
+def _compiled_function(fn):
+    if _importable(fn):
+        return _compiled(fn)
+    import railhunt.generated.coach17 as shipped
+
+    same = getattr(shipped, fn.__name__, None)
+    if same is not None and _same_code(fn.__code__, same.__code__):
+        return formulation((same,))[0]
+    return njit(error_model="numpy")(fn)
+
+
+def _importable(fn) -> bool:
+    """Whether ``fn``'s module is the one imported under its name (so that Numba's cache can find it again)."""
+    module = sys.modules.get(getattr(fn, "__module__", None) or "")
+    return module is not None and getattr(module, "__dict__", None) is fn.__globals__
+
+
+def _same_code(a, b) -> bool:
+    """The same function body: bytecode, constants, names and arguments."""
+    return all(
+        getattr(a, k) == getattr(b, k)
+        for k in ("co_code", "co_consts", "co_names", "co_varnames", "co_argcount", "co_kwonlyargcount")
+    )
 
 
 #: The C library's cube root, as NumPy's ``np.cbrt`` calls it (Numba's own np.cbrt is a power under fast-math).
