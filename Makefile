@@ -12,7 +12,24 @@ $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e ".[dev]"
+	$(ONE_BLAS) $(PY) -c "$$WARM"
 	touch $(STAMP)
+
+# The nonlinear wheel-rail kernel compiled once by Numba and cached (about 25 s), so that the first nonlinear run,
+# and every test process, loads it instead of compiling it (the install guide's "first nonlinear run").
+define WARM
+import numpy as np, railhunt
+from railhunt.contact.geometry import contact_table
+from railhunt.nonlinear.vehicle import vehicle
+m = railhunt.load_model("coach17")
+t = contact_table("S1002", "60E1", inclination=1 / 40)
+for kw in ({}, {"creep": "she", "flange": "spring"}, {"contact": t, "creep": "she"}, {"contact": t, "creep": "polach"}):
+    veh = vehicle(m, m.parameters(), **kw)
+    x = np.zeros(veh.n_states)
+    veh.rhs(x, None, 30.0), veh.linearise(x, None, 30.0, later=(1e-6, None, 30.0))
+print("railhunt: the nonlinear kernel compiled and cached")
+endef
+export WARM
 
 run: $(STAMP)
 	$(VENV)/bin/railhunt critical-speed --model coach17 --preset table1
