@@ -260,7 +260,7 @@ def bench_nonlinear(model, params, t_eig) -> None:
 
 _COMPILE_RUN = """
 import time
-t0 = time.perf_counter()
+import numpy as np
 import railhunt
 from railhunt.contact.geometry import contact_table
 from railhunt.nonlinear.vehicle import vehicle
@@ -268,9 +268,7 @@ m = railhunt.load_model("coach17")
 table = contact_table("S1002", "60E1", inclination=1 / 40)
 t1 = time.perf_counter()
 veh = vehicle(m, m.parameters(), contact=table, creep="polach", flange="geometry")
-x = [0.0] * veh.n_states
-import numpy as np
-veh.linearise(np.array(x), None, 30.0)
+veh.linearise(np.zeros(veh.n_states), None, 30.0)
 print(time.perf_counter() - t1)
 """
 

@@ -177,7 +177,7 @@ def test_the_compiled_formulation_is_the_generated_numpy(ndim):
     from railhunt.nonlinear.vehicle import vehicle
 
     rng = np.random.default_rng(7)
-    shape = (2, 5, 4)[:ndim] if ndim == 3 else (2, 4)
+    shape = (2, 5, 4) if ndim == 3 else (2, 4)
     side = np.broadcast_to(np.array([1.0, -1.0]).reshape((2,) + (1,) * (ndim - 1)), shape).copy()
 
     def arr(lo, hi):

@@ -25,15 +25,17 @@ import numpy as np
 from numba import njit, types
 
 
-def _compiled(fn):
+def _compiled(fn, cache: bool = True):
     """``numba.njit`` with NumPy's error model, its machine code cached on disk where Numba finds a writable place
-    (beside this file, else its user cache directory); where it finds none, compiled in each process."""
-    try:
-        return njit(cache=True, error_model="numpy")(fn)
-    except RuntimeError as err:  # "cannot cache function ...: no locator available"
-        if "cannot cache" not in str(err):
-            raise
-        return njit(error_model="numpy")(fn)
+    (beside this file, else its user cache directory); where it finds none, or with ``cache`` False, compiled in
+    each process."""
+    if cache:
+        try:
+            return njit(cache=True, error_model="numpy")(fn)
+        except RuntimeError as err:  # "cannot cache function ...: no locator available"
+            if "cannot cache" not in str(err):
+                raise
+    return njit(error_model="numpy")(fn)
 
 
 _FORMULATIONS: dict = {}
@@ -72,7 +74,7 @@ def _compiled_function(fn):
     same = getattr(shipped, fn.__name__, None)
     if same is not None and _same_code(fn.__code__, same.__code__):
         return formulation((same,))[0]
-    return njit(error_model="numpy")(fn)
+    return _compiled(fn, cache=False)
 
 
 def _importable(fn) -> bool:
