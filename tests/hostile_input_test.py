@@ -249,6 +249,29 @@ def test_an_unexpected_exception_is_one_line_with_status_1(capsys, monkeypatch):
     assert "RAILHUNT_DEBUG=1" in err and len(err.strip().splitlines()) == 1
 
 
+@pytest.mark.parametrize(("stop", "status", "word"), [("SIGINT", 130, "interrupted"), ("SIGTERM", 143, "terminated")])
+def test_a_signal_inside_compiled_code_is_the_signal(capsys, monkeypatch, stop, status, word):
+    """A signal whose exception compiled code wrapped in a SystemError (Numba's dispatcher "returned a result
+    with an exception set", as CI once saw on SIGINT) stops the run as the signal does, not as an internal error."""
+    import importlib
+
+    from railhunt.cli import Terminated
+
+    modes = importlib.import_module("railhunt.stability.modes")
+    signal_exc = KeyboardInterrupt() if stop == "SIGINT" else Terminated()
+
+    def wrapped(system, v):
+        try:
+            raise signal_exc
+        except BaseException as exc:
+            raise SystemError("CPUDispatcher(<function she_packed>) returned a result with an exception set") from exc
+
+    monkeypatch.setattr(modes, "modes", wrapped)
+    code, _, err = run(capsys, ["modes", "--speed", "20"])
+    assert code == status
+    assert err.strip() == f"railhunt: {word} ({stop}): no output was written"
+
+
 def test_workers_above_the_cores_are_capped_with_a_note(capsys, monkeypatch):
     import argparse
 

@@ -94,6 +94,31 @@ def _what_was_left() -> str:
     return f"complete before the signal: {folders}; nothing is half-written"
 
 
+def _signal_behind(exc: BaseException) -> BaseException | None:
+    """The KeyboardInterrupt or :class:`Terminated` that ``exc`` was raised from, if any.
+
+    A signal that arrives while compiled code runs (Numba's dispatcher, in the nonlinear kernel) has its
+    handler's exception raised there, and the dispatcher reports it as a ``SystemError`` ("returned a result
+    with an exception set") whose cause is that exception. It is the signal all the same.
+    """
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, (KeyboardInterrupt, Terminated)):
+            return exc
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return None
+
+
+def _stopped(signal_exc: BaseException) -> int:
+    """One line for SIGINT (status 130) or SIGTERM (status 143), saying what was written before it."""
+    if isinstance(signal_exc, Terminated):
+        print(f"railhunt: terminated (SIGTERM): {_what_was_left()}", file=sys.stderr)
+        return 143
+    print(f"railhunt: interrupted (SIGINT): {_what_was_left()}", file=sys.stderr)
+    return 130
+
+
 def _internal_error(exc: BaseException) -> int:
     if os.environ.get("RAILHUNT_DEBUG"):
         import traceback
@@ -181,12 +206,8 @@ def _main(argv: Sequence[str] | None) -> int:
     except BrokenPipeError:  # output piped into head and the like
         sys.stderr.close()
         return 0
-    except KeyboardInterrupt:
-        print(f"railhunt: interrupted (SIGINT): {_what_was_left()}", file=sys.stderr)
-        return 130
-    except Terminated:
-        print(f"railhunt: terminated (SIGTERM): {_what_was_left()}", file=sys.stderr)
-        return 143
+    except (KeyboardInterrupt, Terminated) as exc:
+        return _stopped(exc)
     except SystemExit:
         raise
     except MemoryError:
@@ -202,7 +223,8 @@ def _main(argv: Sequence[str] | None) -> int:
         print(f"railhunt: error: {_environment_error(exc)}", file=sys.stderr)
         return 2
     except Exception as exc:  # the last resort: never a traceback
-        return _internal_error(exc)
+        stop = _signal_behind(exc)  # a signal that compiled code wrapped in a SystemError
+        return _stopped(stop) if stop is not None else _internal_error(exc)
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
