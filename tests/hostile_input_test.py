@@ -272,6 +272,47 @@ def test_a_signal_inside_compiled_code_is_the_signal(capsys, monkeypatch, stop, 
     assert err.strip() == f"railhunt: {word} ({stop}): no output was written"
 
 
+def test_a_signal_that_lands_in_numba_stops_the_run(capsys, monkeypatch):
+    """The same through Numba itself: a signal whose handler raises while a compiled function is called in a loop
+    (as the nonlinear kernel's are) stops every run with status 130; most of them land inside Numba's
+    dispatcher, which wraps the interrupt in a SystemError (often two deep)."""
+    import importlib
+
+    from numba import njit
+
+    @njit(cache=False)
+    def compiled(a):
+        return np.ones(3) * a.sum(), a.copy()  # arrays out, as the creep laws return them
+
+    a = np.ones(1000)
+    compiled(a)
+    caught = []
+
+    def interrupted(signum, frame):
+        raise KeyboardInterrupt
+
+    def command(system, v):
+        try:
+            signal.setitimer(signal.ITIMER_REAL, 3e-4)
+            while True:
+                compiled(a)
+        except BaseException as exc:
+            caught.append(type(exc))
+            raise
+
+    modes = importlib.import_module("railhunt.stability.modes")
+    monkeypatch.setattr(modes, "modes", command)
+    previous = signal.signal(signal.SIGALRM, interrupted)
+    try:
+        results = [run(capsys, ["modes", "--speed", "20"]) for _ in range(20)]
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+    assert [code for code, _, _ in results] == [130] * 20, results
+    assert all(err.strip() == "railhunt: interrupted (SIGINT): no output was written" for _, _, err in results)
+    assert SystemError in caught  # the wrapped case was met (at about 4 in 5 here); else the test says nothing new
+
+
 def test_workers_above_the_cores_are_capped_with_a_note(capsys, monkeypatch):
     import argparse
 
