@@ -18,7 +18,6 @@ import numpy as np
 
 from railhunt.errors import RailhuntError
 from railhunt.nonlinear.creepkernel import (
-    SCALARS,
     compiled,
     kalker_kernel,
     operands,
@@ -92,7 +91,7 @@ def shen_hedrick_elkins(xi_x, xi_y, phi, N, *, f11, f22, f23=0.0, f33=0.0, mu=0.
     return saturate(Fx, Fy, Mz, np.asarray(N, dtype=float), mu)
 
 
-def polach_creepage(xi_x, xi_y, phi, semi_axes=None, constants=None):
+def polach_creepage(xi_x, xi_y, phi, semi_axes=None):
     """The parts of Polach's law that do not depend on the normal force: its lateral and total creepage.
 
     With the semi-axes (Polach's spin formula) the lateral creepage is the spin-corrected ``xi_y + a phi``
@@ -105,9 +104,6 @@ def polach_creepage(xi_x, xi_y, phi, semi_axes=None, constants=None):
         As :func:`kalker_linear`.
     semi_axes : (float, float), optional
         Semi-axes a, b of the contact ellipse, m (None: no spin formula, nothing to compute).
-    constants : dict, optional
-        :func:`~railhunt.nonlinear.creepkernel.law_constants` at the semi-axes and the operands' shape (the same
-        numbers, cheaper NumPy calls).
 
     Returns
     -------
@@ -117,10 +113,7 @@ def polach_creepage(xi_x, xi_y, phi, semi_axes=None, constants=None):
     """
     if semi_axes is None:
         return None
-    if constants is None:
-        a, factor = polach_spin_factor(semi_axes)
-    else:
-        a, factor = float(constants["a"].flat[0]), float(constants["spin_factor"].flat[0])
+    a, factor = polach_spin_factor(semi_axes)
     shape, ops = operands(xi_x, xi_y, phi)
     sy_c, s_c, spin_scale = compiled().polach_creepage(*ops, a, factor)
     return sy_c.reshape(shape), s_c.reshape(shape), spin_scale.reshape(shape)
@@ -214,7 +207,7 @@ def polach(
         creepage = polach_creepage(xi_x, xi_y, phi, semi_axes)
     return polach_kernel(
         xi_x, xi_y, phi, N, f11, f22, f23, f33, mu, k_a, k_s, creepage, friction_ratio, friction_decay, speed,
-        lateral_only, SCALARS,
+        lateral_only,
     )  # fmt: skip
 
 

@@ -1,10 +1,10 @@
 """The creep laws' arithmetic on arrays: the one implementation behind :mod:`railhunt.nonlinear.creep`'s laws.
 
-:mod:`railhunt.nonlinear.creep`'s public laws convert their operands and call these functions with the scalars
-:data:`SCALARS`; the wheel-rail kernel (:mod:`railhunt.nonlinear.lawcall`) calls them on its arrays with the same
-scalars as arrays of the operands' shape (:func:`law_constants`): the same operations on the same values, so the
-same numbers, at a lower cost per NumPy call. The formulas and their sources are the laws' (Kalker 1991; Shen,
-Hedrick & Elkins 1983; Polach 1999, 2005), documented in :mod:`railhunt.nonlinear.creep`.
+These functions broadcast their operands to one shape and call the laws' compiled arithmetic
+(:mod:`railhunt.nonlinear.compiled`, imported with Numba on first use by :func:`compiled`) on them flat; the
+wheel-rail kernel (:mod:`railhunt.nonlinear.lawcall`) calls the compiled laws directly, with its operands packed once
+per evaluation. The formulas and their sources are the laws' (Kalker 1991; Shen, Hedrick & Elkins 1983; Polach 1999,
+2005), documented in :mod:`railhunt.nonlinear.creep`.
 """
 
 from __future__ import annotations
@@ -16,12 +16,10 @@ import numpy as np
 
 __all__ = [
     "AtRows",
-    "SCALARS",
     "compiled",
     "law_constants",
     "kalker_kernel",
     "saturate",
-    "she_kernel",
     "polach_spin_factor",
     "polach_kernel",
 ]
@@ -123,22 +121,9 @@ def kalker_kernel(xi_x, xi_y, phi, f11, f22, f23, f33, lateral_only=False):
     return _shaped(Fx, shape), _shaped(Fy, shape), (None if lateral_only else _shaped(Mz, shape))
 
 
-#: The scalars of the laws' arithmetic (:func:`law_constants` gives them as arrays of the operands' shape).
-SCALARS = {
-    "zero": 0.0,
-    "one": 1.0,
-    "three": 3.0,
-    "ninth_of_third": 1.0 / 27.0,
-    "third": 1.0 / 3.0,
-    "inf": np.inf,
-    "quarter_pi": 0.25 * np.pi,
-    "tiny": 1e-300,
-}
-
-
-def law_constants(shape, mu: float, semi_axes=None) -> dict:
-    """The laws' scalars (and ``mu``, Polach's ``a`` and spin factor) as arrays of ``shape``: the same values, so the
-    same results, for the wheel-rail kernel, whose small operands cost NumPy more beside a Python scalar.
+def law_constants(shape, mu: float) -> dict:
+    """The friction coefficient ``mu`` as an array of ``shape`` (``{"mu": ...}``): the kernel's operands are arrays of
+    one shape.
 
     Parameters
     ----------
@@ -146,19 +131,13 @@ def law_constants(shape, mu: float, semi_axes=None) -> dict:
         The shape of the kernel's operands.
     mu : float
         Coefficient of friction.
-    semi_axes : (float, float), optional
-        Polach's semi-axes of the contact ellipse, m.
 
     Returns
     -------
     dict
-        Arrays of ``shape`` by name.
+        ``mu`` at ``shape``.
     """
-    values = dict(SCALARS, mu=mu)
-    if semi_axes is not None:
-        a, factor = polach_spin_factor(semi_axes)
-        values.update(a=a, spin_factor=factor)
-    return {name: np.full(shape, value, dtype=float) for name, value in values.items()}
+    return {"mu": np.full(shape, mu, dtype=float)}
 
 
 def polach_spin_factor(semi_axes):
@@ -179,7 +158,7 @@ def polach_spin_factor(semi_axes):
     return a, 8.0 / (3.0 * k_m * a)
 
 
-def saturate(Fx, Fy, Mz, N, mu, c=SCALARS):
+def saturate(Fx, Fy, Mz, N, mu):
     """SHE's factor: 1 - beta/3 + beta^2/27 below beta = 3, 1/beta beyond; written as p(min(beta, 3)) 3/max(beta, 3)
     (p(3) = 1/3), which is the same function without a branch.
 
@@ -191,8 +170,6 @@ def saturate(Fx, Fy, Mz, N, mu, c=SCALARS):
         Normal force, N (a lifted wheel, N <= 0, is not saturated).
     mu : float or numpy.ndarray
         Coefficient of friction.
-    c : dict, optional
-        :data:`SCALARS` or :func:`law_constants` at the operands' shape.
 
     Returns
     -------
@@ -203,30 +180,6 @@ def saturate(Fx, Fy, Mz, N, mu, c=SCALARS):
     shape, ops = operands(Fx, Fy, Fy if lateral_only else Mz, N, mu)
     ox, oy, om = compiled().saturate(*ops, lateral_only)
     if lateral_only:  # (only F_y wanted)
-        return None, _shaped(oy, shape), None
-    return _shaped(ox, shape), _shaped(oy, shape), _shaped(om, shape)
-
-
-def she_kernel(xi_x, xi_y, phi, N, f11, f22, f23, f33, c, lateral_only=False):
-    """Shen-Hedrick-Elkins of arrays with the scalars ``c`` (:func:`~railhunt.nonlinear.creep.shen_hedrick_elkins`'s).
-
-    Parameters
-    ----------
-    xi_x, xi_y, phi, N, f11, f22, f23, f33 : numpy.ndarray or float
-        As :func:`~railhunt.nonlinear.creep.shen_hedrick_elkins` (``f23``, ``f33`` may be 0.0).
-    c : dict
-        :func:`law_constants` at the operands' shape.
-    lateral_only : bool, optional
-        Compute only ``Fy`` (``Fx`` and ``Mz`` are None), the same numbers.
-
-    Returns
-    -------
-    Fx, Fy, Mz : numpy.ndarray
-    """
-    spin = _spin_stiffness(f33)
-    shape, ops = operands(xi_x, xi_y, phi, N, f11, f22, f23, f33 if spin else xi_x, c["mu"])  # (xi_x: unused)
-    ox, oy, om = compiled().she(*ops, spin, bool(lateral_only), False, NO_ROWS)
-    if lateral_only:
         return None, _shaped(oy, shape), None
     return _shaped(ox, shape), _shaped(oy, shape), _shaped(om, shape)
 
@@ -248,7 +201,6 @@ def polach_kernel(
     friction_decay,
     speed,
     lateral_only,
-    c,
 ):
     """Polach's law of arrays, its options positional (:func:`~railhunt.nonlinear.creep.polach`'s arithmetic).
 
@@ -260,8 +212,6 @@ def polach_kernel(
         As :func:`~railhunt.nonlinear.creep.polach` (``mu`` may be an array of the operands' shape).
     creepage : tuple or None
         :func:`~railhunt.nonlinear.creep.polach_creepage` at the semi-axes, or None without the spin formula.
-    c : dict
-        The law's scalars, :data:`SCALARS` or :func:`law_constants` at the operands' shape.
 
     Returns
     -------

@@ -2,9 +2,9 @@
 
 :class:`WheelRail <railhunt.nonlinear.wheelrail.WheelRail>` calls its law two or more times per evaluation (the
 normal forces' fixed point). Through the laws' keywords each call merges the options and the coefficients into new
-dicts and converts its operands; :class:`LawCall` binds the options once and calls the laws' array arithmetic
-(:mod:`railhunt.nonlinear.creepkernel`) positionally, with the laws' scalars as arrays of the operands' shape. The
-arithmetic is the laws' own, operation for operation, so the forces are the same numbers as the keyword call's.
+dicts and converts its operands; :class:`LawCall` binds the options once, packs the operands once per evaluation
+and calls the laws' compiled arithmetic (:mod:`railhunt.nonlinear.compiled`) positionally. The arithmetic is the
+laws' own, operation for operation, so the forces are the same numbers as the keyword call's.
 """
 
 from __future__ import annotations
@@ -57,7 +57,7 @@ class LawCall:
 
     def constants(self, shape) -> dict:
         """:func:`~railhunt.nonlinear.creepkernel.law_constants` of this law at ``shape``."""
-        return law_constants(shape, self.mu, self.semi_axes)
+        return law_constants(shape, self.mu)
 
     def prepare(self, xi_x, xi_y, phi, c, v, co):
         """What every call at these creepages and coefficients ``co`` shares, packed once (compiled ``pack``): the

@@ -99,7 +99,7 @@ class PointCoefficients:
         kc = np.ascontiguousarray(kc, dtype=float).reshape(8, -1)
         return compiled().rows(kc, self._scales, K).reshape((K, 2) + shape)
 
-    def at(self, rows, N, zero=0.0) -> dict:
+    def at(self, rows, N) -> dict:
         """f11, f22, f23 (and f33) at the contact point and normal forces ``N``; ``rows`` from :meth:`rows`.
 
         Parameters
@@ -108,8 +108,6 @@ class PointCoefficients:
             :meth:`rows` at the contact point.
         N : numpy.ndarray
             Normal forces (2, ...), N.
-        zero : float or numpy.ndarray, optional
-            Unused (the zero of the lifted wheel's clamp; kept for the callers).
 
         Returns
         -------
